@@ -1,0 +1,26 @@
+// Every compile-time capacity of the flight module, in one place.
+// Every loop in fsw/ is bounded by one of these or by an iteration limit.
+#pragma once
+
+#include <cstddef>
+
+namespace gpsatt::cap {
+
+constexpr std::size_t kAntennas = 4;               // master + 3 slaves, coplanar
+constexpr std::size_t kBaselines = kAntennas - 1;  // slave minus master
+constexpr std::size_t kMaxChannels = 12;           // receiver tracking channels
+constexpr std::size_t kMaxPrn = 32;                // PRN 1..32
+constexpr double kFramePeriodS = 300.0;            // the major frame
+constexpr std::size_t kWindowEpochs = 288;         // 24 h of 300 s epochs
+constexpr std::size_t kWindowEntries = kWindowEpochs * kMaxChannels;
+constexpr std::size_t kMaxHiddenUnits = 40;        // MLP hidden layer capacity
+constexpr std::size_t kMlpInputs = 2;
+constexpr std::size_t kMlpOutputs = 2;
+// Parameters of the 2-H-2 network at capacity: hidden weights and biases,
+// output weights and biases.
+constexpr std::size_t kMaxMlpParameters =
+    kMaxHiddenUnits * (kMlpInputs + 1) + kMlpOutputs * (kMaxHiddenUnits + 1);
+
+static_assert(kMaxMlpParameters == 202, "2-40-2 network has 202 parameters");
+
+}  // namespace gpsatt::cap

@@ -1,0 +1,1 @@
+# The ground simulation harness (host only; independent of fsw/).

@@ -1,0 +1,30 @@
+#include "fsw/core/capacities.hpp"
+#include "fsw/core/constants.hpp"
+
+#include <cmath>
+
+#include "CppUTest/TestHarness.h"
+
+namespace c = gpsatt::constants;
+
+TEST_GROUP(Constants){};
+
+TEST(Constants, L1WavelengthIsSpeedOfLightOverFrequency) {
+  // 0.190293672798365 m (c / 1575.42 MHz).
+  DOUBLES_EQUAL(0.190293672798365, c::kL1Wavelength, 1e-15);
+}
+
+TEST(Constants, EarthValuesAreThoseOfIsGps200) {
+  DOUBLES_EQUAL(7.2921151467e-5, c::kEarthRotationRate, 0.0);
+  DOUBLES_EQUAL(3.986005e14, c::kEarthGM, 0.0);
+}
+
+TEST(Constants, MaskIsFifteenDegrees) {
+  DOUBLES_EQUAL(15.0 * 3.14159265358979323846 / 180.0, c::kMaskAngle, 1e-15);
+}
+
+TEST(Constants, WindowHoldsTwentyFourHoursOfFrames) {
+  DOUBLES_EQUAL(24.0 * 3600.0,
+                static_cast<double>(gpsatt::cap::kWindowEpochs) * gpsatt::cap::kFramePeriodS, 0.0);
+  UNSIGNED_LONGS_EQUAL(202, gpsatt::cap::kMaxMlpParameters);
+}

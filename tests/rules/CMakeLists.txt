@@ -1,0 +1,50 @@
+# Checks of the flight rules, run as CTest tests (label "rules").
+#  symbol_audit           the flight libraries reference no heap, exception,
+#                         guard, atexit or RTTI symbol
+#  symbol_audit_selftest  the audit fails on a deliberately bad object
+#  stack_report           no flight frame over budget, none dynamic
+#  stack_report_selftest  the check fails on a deliberately bad object
+if(EXISTS /usr/bin/python3)
+  set(GPSATT_PYTHON /usr/bin/python3)
+else()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  set(GPSATT_PYTHON ${Python3_EXECUTABLE})
+endif()
+
+get_property(flight_targets GLOBAL PROPERTY GPSATT_FLIGHT_TARGETS)
+set(flight_libs "")
+set(flight_objdirs "")
+foreach(t ${flight_targets})
+  list(APPEND flight_libs $<TARGET_FILE:${t}>)
+  get_target_property(bdir ${t} BINARY_DIR)
+  list(APPEND flight_objdirs ${bdir}/CMakeFiles/${t}.dir)
+endforeach()
+
+add_test(NAME symbol_audit
+  COMMAND ${GPSATT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.py ${CMAKE_NM} ${flight_libs})
+add_test(NAME stack_report
+  COMMAND ${GPSATT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_stack.py
+          ${PROJECT_SOURCE_DIR}/config/budgets.toml ${flight_objdirs})
+
+# The deliberately bad objects: built with exceptions and RTTI on, never linked.
+add_library(gpsatt_rules_bad STATIC bad_object.cpp)
+target_compile_options(gpsatt_rules_bad PRIVATE -O0)
+add_test(NAME symbol_audit_selftest
+  COMMAND ${GPSATT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.py --expect-violations
+          ${CMAKE_NM} $<TARGET_FILE:gpsatt_rules_bad>)
+
+add_library(gpsatt_rules_bad_stack STATIC bad_stack.cpp)
+target_compile_options(gpsatt_rules_bad_stack PRIVATE -fstack-usage)
+add_test(NAME stack_report_selftest
+  COMMAND ${GPSATT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_stack.py --expect-violations
+          ${PROJECT_SOURCE_DIR}/config/budgets.toml
+          ${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/gpsatt_rules_bad_stack.dir)
+
+set_tests_properties(symbol_audit stack_report symbol_audit_selftest stack_report_selftest
+  PROPERTIES LABELS "rules")
+
+# Target-specific checks (the cortex-m7 footprint) come from the toolchain's
+# own module when it defines one.
+if(COMMAND gpsatt_target_rules)
+  gpsatt_target_rules()
+endif()

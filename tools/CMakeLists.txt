@@ -1,0 +1,1 @@
+# Host tools: telemetry decoder, evaluation.
