@@ -1,1 +1,7 @@
-# Host tools: telemetry decoder, evaluation.
+# Host tools: the telemetry decoder (tools/tm, gpsatt-tm) and the evaluation
+# (tools/eval, gpsatt-eval).
+foreach(dir tm eval)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
