@@ -9,9 +9,13 @@ AssertHandler g_handler = nullptr;
 unsigned long g_failures = 0;
 }  // namespace
 
-void set_assert_handler(AssertHandler handler) { g_handler = handler; }
+void set_assert_handler(AssertHandler handler) {
+  g_handler = handler;
+}
 
-unsigned long assert_failure_count() { return g_failures; }
+unsigned long assert_failure_count() {
+  return g_failures;
+}
 
 void default_assert_handler(const char* /*file*/, int /*line*/, const char* /*expression*/) {
   // No I/O here: flight code owns no console. A target's fault handler (or a

@@ -23,6 +23,5 @@ void assert_failed(const char* file, int line, const char* expression);
 
 }  // namespace gpsatt::core
 
-#define GPSATT_ASSERT(cond)                                         \
-  ((cond) ? static_cast<void>(0)                                    \
-          : ::gpsatt::core::assert_failed(__FILE__, __LINE__, #cond))
+#define GPSATT_ASSERT(cond) \
+  ((cond) ? static_cast<void>(0) : ::gpsatt::core::assert_failed(__FILE__, __LINE__, #cond))

@@ -13,7 +13,7 @@ constexpr std::size_t kMaxPrn = 32;                // PRN 1..32
 constexpr double kFramePeriodS = 300.0;            // the major frame
 constexpr std::size_t kWindowEpochs = 288;         // 24 h of 300 s epochs
 constexpr std::size_t kWindowEntries = kWindowEpochs * kMaxChannels;
-constexpr std::size_t kMaxHiddenUnits = 40;        // MLP hidden layer capacity
+constexpr std::size_t kMaxHiddenUnits = 40;  // MLP hidden layer capacity
 constexpr std::size_t kMlpInputs = 2;
 constexpr std::size_t kMlpOutputs = 2;
 // Parameters of the 2-H-2 network at capacity: hidden weights and biases,

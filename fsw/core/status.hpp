@@ -9,39 +9,52 @@
 
 namespace gpsatt {
 
-enum class [[nodiscard]] Status : std::uint8_t {
-  Ok = 0,
-  InvalidArgument,  // a parameter or input outside its documented range
-  OutOfRange,       // an index or count beyond a capacity
-  Full,             // a bounded container has no room
-  Empty,            // nothing to take
-  NotFinite,        // NaN or infinity where a number was required
-  Singular,         // a matrix or geometry without a unique solution
-  NotConverged,     // an iteration limit reached first
-  NotReady,         // a prerequisite (configuration, data) is missing
-  Stale,            // data too old to use
-  Rejected,         // an input checked and refused (see the unit's counters)
+enum class [[nodiscard]] Status : std::uint8_t{
+    Ok = 0,
+    InvalidArgument,  // a parameter or input outside its documented range
+    OutOfRange,       // an index or count beyond a capacity
+    Full,             // a bounded container has no room
+    Empty,            // nothing to take
+    NotFinite,        // NaN or infinity where a number was required
+    Singular,         // a matrix or geometry without a unique solution
+    NotConverged,     // an iteration limit reached first
+    NotReady,         // a prerequisite (configuration, data) is missing
+    Stale,            // data too old to use
+    Rejected,         // an input checked and refused (see the unit's counters)
 };
 
 // A short fixed name for telemetry and logs.
 constexpr const char* status_name(Status s) {
   switch (s) {
-    case Status::Ok: return "ok";
-    case Status::InvalidArgument: return "invalid-argument";
-    case Status::OutOfRange: return "out-of-range";
-    case Status::Full: return "full";
-    case Status::Empty: return "empty";
-    case Status::NotFinite: return "not-finite";
-    case Status::Singular: return "singular";
-    case Status::NotConverged: return "not-converged";
-    case Status::NotReady: return "not-ready";
-    case Status::Stale: return "stale";
-    case Status::Rejected: return "rejected";
+    case Status::Ok:
+      return "ok";
+    case Status::InvalidArgument:
+      return "invalid-argument";
+    case Status::OutOfRange:
+      return "out-of-range";
+    case Status::Full:
+      return "full";
+    case Status::Empty:
+      return "empty";
+    case Status::NotFinite:
+      return "not-finite";
+    case Status::Singular:
+      return "singular";
+    case Status::NotConverged:
+      return "not-converged";
+    case Status::NotReady:
+      return "not-ready";
+    case Status::Stale:
+      return "stale";
+    case Status::Rejected:
+      return "rejected";
   }
   return "unknown";
 }
 
-constexpr bool ok(Status s) { return s == Status::Ok; }
+constexpr bool ok(Status s) {
+  return s == Status::Ok;
+}
 
 // A value with the Status that produced it; the value is meaningful only when ok.
 template <typename T>

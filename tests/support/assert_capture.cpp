@@ -17,10 +17,16 @@ AssertCapture::AssertCapture() {
   core::set_assert_handler(&record);
 }
 
-AssertCapture::~AssertCapture() { core::set_assert_handler(nullptr); }
+AssertCapture::~AssertCapture() {
+  core::set_assert_handler(nullptr);
+}
 
-unsigned long AssertCapture::failures() const { return g_count; }
+unsigned long AssertCapture::failures() const {
+  return g_count;
+}
 
-const char* AssertCapture::last_expression() const { return g_last; }
+const char* AssertCapture::last_expression() const {
+  return g_last;
+}
 
 }  // namespace gpsatt::test
