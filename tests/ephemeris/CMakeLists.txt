@@ -1,0 +1,1 @@
+gpsatt_add_test(ephemeris SOURCES test_ephemeris.cpp)
