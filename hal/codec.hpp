@@ -1,0 +1,62 @@
+// The packet encoder: struct -> CCSDS bytes of hal/ICD.md.
+//
+// Flight code (the flight module encodes its telemetry with it; the
+// simulator and tools encode receiver and ground packets). The encoder
+// writes exactly what it is given: it checks only what it needs to frame the
+// packet (channel/argument counts within capacity, tow_ns < one week) so that
+// tests can build well-framed packets with out-of-range fields.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "hal/packets.hpp"
+#include "hal/status.hpp"
+
+namespace gpsatt::hal {
+
+// Sizes (ICD section 2): 6-byte primary header + 10-byte secondary header,
+// user data, 2-byte CRC.
+constexpr std::size_t kPrimaryHeaderBytes = 6;
+constexpr std::size_t kSecondaryHeaderBytes = 10;
+constexpr std::size_t kHeaderBytes = kPrimaryHeaderBytes + kSecondaryHeaderBytes;
+constexpr std::size_t kCrcBytes = 2;
+constexpr std::size_t kMeasurementChannelBytes = 60;
+constexpr std::size_t kLosChannelBytes = 50;
+// The longest packet of any APID (a 12-channel MEASUREMENT).
+constexpr std::size_t kMaxPacketBytes = kHeaderBytes + 2 + kMaxChannels * kMeasurementChannelBytes + kCrcBytes;
+
+struct [[nodiscard]] EncodeResult {
+  HalStatus status;
+  std::size_t size;  // bytes written (0 unless ok)
+  constexpr bool ok() const { return status == HalStatus::Ok; }
+};
+
+// One overload per packet type. seq is the 14-bit sequence count (taken
+// modulo 16384). out must hold encoded_size(...) bytes.
+EncodeResult encode(const Measurement& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap);
+EncodeResult encode(const Navigation& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap);
+EncodeResult encode(const Ephemeris& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap);
+EncodeResult encode(const AttitudeReference& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap);
+EncodeResult encode(const Telecommand& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap);
+EncodeResult encode(const TmAttitude& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap);
+EncodeResult encode(const TmLos& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap);
+EncodeResult encode(const TmCalibration& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap);
+EncodeResult encode(const TmEvent& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap);
+EncodeResult encode(const TmHealth& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap);
+// Any decoded packet (dispatch on p.apid); uses p.sequence_count.
+EncodeResult encode(const Packet& p, std::uint8_t* out, std::size_t cap);
+
+// The packet type bit an APID must carry: true for ground -> flight (TC).
+bool apid_is_telecommand(Apid apid);
+// Whether a raw 11-bit APID is one of the ICD's.
+bool apid_is_known(std::uint16_t raw);
+// Dense index 0..kApidCount-1 of a known APID (for counters, masks).
+std::size_t apid_index(Apid apid);
+// Short lower-case name of an APID ("measurement", "tm-attitude"...).
+const char* apid_name(Apid apid);
+// Smallest and largest total packet length (bytes) the APID may have.
+std::size_t apid_min_bytes(Apid apid);
+std::size_t apid_max_bytes(Apid apid);
+
+}  // namespace gpsatt::hal
