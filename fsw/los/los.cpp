@@ -1,0 +1,136 @@
+#include "fsw/los/los.hpp"
+
+#include <cmath>
+
+namespace gpsatt::los {
+
+namespace {
+
+// Component checks without arithmetic (Eigen's allFinite() raises FE_INVALID on inf).
+bool finite3(const Vec3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
+
+// Relative size of det(N) below which the x-y baselines do not span the plane.
+constexpr double kMinRelativeDeterminant = 1e-9;
+// Larger single differences are no measurement (1e6 cycles = 190 km).
+constexpr double kMaxAbsSdCycles = 1e6;
+// Nearest approach to uz = -1 the projection accepts.
+constexpr double kMinOnePlusUz = 1e-9;
+
+}  // namespace
+
+Status make_geometry(const ArrayParams& params, LosGeometry* out) {
+  if (out == nullptr) {
+    return Status::InvalidArgument;
+  }
+  Mat<3, 2> h;
+  for (std::size_t i = 0; i < cap::kBaselines; ++i) {
+    if (!finite3(params.baselines_m[i]) || !std::isfinite(params.line_bias_cycles[i])) {
+      return Status::NotFinite;
+    }
+    const Eigen::Index row = static_cast<Eigen::Index>(i);
+    h(row, 0) = params.baselines_m[i].x();
+    h(row, 1) = params.baselines_m[i].y();
+  }
+  const Mat2 n = h.transpose() * h;
+  const double det = n(0, 0) * n(1, 1) - n(0, 1) * n(1, 0);
+  const double scale = n.trace();
+  if (!(scale > 0.0) || det <= kMinRelativeDeterminant * scale * scale) {
+    return Status::Singular;
+  }
+  Mat2 n_inv;
+  n_inv << n(1, 1), -n(0, 1), -n(1, 0), n(0, 0);
+  n_inv /= det;
+  out->design = h;
+  out->pseudo_inverse = n_inv * h.transpose();
+  out->line_bias_cycles = params.line_bias_cycles;
+  out->sin_mask = std::sin(constants::kMaskAngle);
+  out->valid = true;
+  return Status::Ok;
+}
+
+Status estimate_los(const LosGeometry& geometry, const PerBaseline& sd_cycles, LosEstimate* out) {
+  if (out == nullptr) {
+    return Status::InvalidArgument;
+  }
+  out->reason = LosReject::None;
+  if (!geometry.valid) {
+    out->reason = LosReject::NotConfigured;
+    return Status::NotReady;
+  }
+  Vec3 dr;
+  for (std::size_t i = 0; i < cap::kBaselines; ++i) {
+    if (!std::isfinite(sd_cycles[i]) || std::fabs(sd_cycles[i]) > kMaxAbsSdCycles) {
+      out->reason = LosReject::NotFinite;
+      return Status::Rejected;
+    }
+    dr(static_cast<Eigen::Index>(i)) =
+        constants::kL1Wavelength * (sd_cycles[i] - geometry.line_bias_cycles[i]);
+  }
+  const Vec2 xy = geometry.pseudo_inverse * dr;
+  out->xy = xy;
+  out->residual_m = (dr - geometry.design * xy).norm();
+  const double r2 = xy.squaredNorm();
+  if (r2 > 1.0) {
+    out->reason = LosReject::OutsideUnitDisk;
+    return Status::Rejected;
+  }
+  const double uz = std::sqrt(1.0 - r2);
+  if (uz < geometry.sin_mask) {
+    out->reason = LosReject::BelowMask;
+    return Status::Rejected;
+  }
+  out->u = Vec3(xy.x(), xy.y(), uz);
+  return Status::Ok;
+}
+
+void count(const LosEstimate& estimate, LosCounters* counters) {
+  if (counters == nullptr) {
+    return;
+  }
+  switch (estimate.reason) {
+    case LosReject::None:
+      ++counters->accepted;
+      break;
+    case LosReject::NotConfigured:
+      ++counters->not_configured;
+      break;
+    case LosReject::NotFinite:
+      ++counters->not_finite;
+      break;
+    case LosReject::OutsideUnitDisk:
+      ++counters->outside_unit_disk;
+      break;
+    case LosReject::BelowMask:
+      ++counters->below_mask;
+      break;
+  }
+}
+
+Status to_stereographic(const Vec3& u, Vec2* xy) {
+  if (xy == nullptr || !finite3(u)) {
+    return Status::InvalidArgument;
+  }
+  const double d = 1.0 + u.z();
+  if (d < kMinOnePlusUz) {
+    return Status::InvalidArgument;
+  }
+  *xy = Vec2(2.0 * u.x() / d, 2.0 * u.y() / d);
+  return Status::Ok;
+}
+
+Vec3 from_stereographic(const Vec2& xy) {
+  const double r2 = xy.squaredNorm();
+  if (!std::isfinite(r2)) {
+    return Vec3(0.0, 0.0, -1.0);  // the limit at infinity: the antipode of the boresight
+  }
+  const double d = 4.0 + r2;
+  return Vec3(4.0 * xy.x() / d, 4.0 * xy.y() / d, (4.0 - r2) / d);
+}
+
+double mask_radius() {
+  return 2.0 * std::cos(constants::kMaskAngle) / (1.0 + std::sin(constants::kMaskAngle));
+}
+
+}  // namespace gpsatt::los

@@ -1,0 +1,1 @@
+gpsatt_add_test(los SOURCES test_los.cpp)
