@@ -1,1 +1,25 @@
 # The ground simulation harness (host only; independent of fsw/).
+# gpsatt_sim: the models (one file each); gpsatt-sim: the command.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+
+add_library(gpsatt_sim STATIC
+  time_frames.cpp
+  kepler.cpp
+  constellation.cpp
+  broadcast_ephemeris.cpp
+  rng.cpp
+  legendre.cpp
+  multipath.cpp
+  attitude.cpp
+  visibility.cpp
+  measurement.cpp
+  scenario.cpp
+  simulator.cpp
+  truth_writer.cpp)
+gpsatt_host_code(gpsatt_sim)
+target_link_libraries(gpsatt_sim PUBLIC Eigen3::Eigen PRIVATE PkgConfig::TOMLPP)
+
+add_executable(gpsatt-sim main.cpp)
+gpsatt_host_code(gpsatt-sim)
+target_link_libraries(gpsatt-sim PRIVATE gpsatt_sim)

@@ -1,0 +1,10 @@
+# The simulator's models, one test file each (host only).
+gpsatt_add_test(sim SOURCES
+  test_time_frames.cpp
+  test_kepler.cpp
+  test_constellation.cpp
+  test_broadcast_ephemeris.cpp
+  LIBS gpsatt_sim HOST_ONLY)
+if(TARGET test_sim)
+  target_compile_definitions(test_sim PRIVATE GPSATT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
