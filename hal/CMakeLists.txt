@@ -1,3 +1,25 @@
-# The hardware-abstraction layer. Flight side (codec, link interface, target
-# links) builds into gpsatt_hal, flight code; host drivers and the encoder
-# build into gpsatt_hal_host, host code only.
+# The hardware-abstraction layer. Flight side (codec, decoder, link
+# interface, ring-buffer and semihosting links, clock) builds into
+# gpsatt_hal, flight code; host drivers build into gpsatt_hal_host, host
+# code only. hal/ never includes fsw/.
+add_library(gpsatt_hal STATIC
+  crc16.cpp
+  codec.cpp
+  decoder.cpp
+  clock.cpp
+  events.cpp
+  semihost_link.cpp)
+gpsatt_flight_code(gpsatt_hal)
+
+# The semihosting trap exists only on the bare-metal Arm target; the link's
+# logic (semihost_link.cpp) is built and tested everywhere.
+if(CMAKE_SYSTEM_NAME STREQUAL "Generic" AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(arm|ARM|cortex)")
+  target_sources(gpsatt_hal PRIVATE semihost_arm.cpp)
+  target_compile_definitions(gpsatt_hal PUBLIC GPSATT_HAL_SEMIHOSTING)
+endif()
+
+if(GPSATT_HOST_PROGRAMS)
+  add_library(gpsatt_hal_host STATIC host/host_link.cpp)
+  gpsatt_host_code(gpsatt_hal_host)
+  target_link_libraries(gpsatt_hal_host PUBLIC gpsatt_hal)
+endif()

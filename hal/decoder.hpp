@@ -91,16 +91,17 @@ class Decoder {
   DecodeStatus last_rejection() const { return last_rejection_; }
 
  private:
-  enum class Check : std::uint8_t { Incomplete, Complete, Rejected };
-  bool examine_buffer(DecodeStatus* rejected);
   void drop_front(std::size_t n);
-  void reject(DecodeStatus why, std::size_t drop);
+  void count(DecodeStatus why);
+  bool time_ok(const Packet& p);
+  void record_time(const Packet& p);
 
   std::array<std::uint8_t, kMaxPacketBytes> buf_{};
   std::size_t len_ = 0;
   bool hunting_ = false;  // header failures are counted once per loss of sync
   ApidMask accepted_mask_ = 0;
   Packet packet_;
+  Packet scratch_;  // a candidate is parsed here: a rejected one never touches packet_
   std::array<std::uint32_t, kApidCount> accepted_{};
   std::array<std::uint32_t, kRejectReasons> rejected_{};
   std::uint32_t bytes_discarded_ = 0;
@@ -111,6 +112,9 @@ class Decoder {
   std::array<GpsTime, kMaxPrn> last_eph_time_{};
   std::array<bool, kMaxPrn> have_eph_time_{};
 };
+
+// The time tag of a packet (its secondary header).
+GpsTime packet_time(const Packet& p);
 
 // Parses one complete candidate packet (header, CRC, fields) without any
 // state: used by the Decoder and by tests. Returns Accepted or the reason.

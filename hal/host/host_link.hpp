@@ -44,6 +44,7 @@ class HostLink : public Link {
  private:
   int fd_;
   bool own_;
+  bool is_socket_ = false;  // send() with MSG_NOSIGNAL: a closed peer is a status, not SIGPIPE
   LinkOptions options_;
 };
 

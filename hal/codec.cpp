@@ -1,0 +1,309 @@
+// The encoder of hal/ICD.md: struct -> bytes.
+#include "hal/codec.hpp"
+
+#include "hal/apid_table.hpp"
+#include "hal/bytes.hpp"
+#include "hal/crc16.hpp"
+
+namespace gpsatt::hal {
+namespace {
+
+using detail::kApids;
+using detail::Writer;
+
+constexpr std::uint16_t kSequenceMask = 0x3FFF;
+
+// Writes the two headers for a packet of `user` bytes of user data; the
+// caller writes the user data and calls finish().
+bool begin(Apid apid, const GpsTime& t, std::uint16_t seq, std::size_t user, std::uint8_t* out,
+           std::size_t cap, Writer* w, std::size_t* total) {
+  *total = kHeaderBytes + user + kCrcBytes;
+  if (out == nullptr || cap < *total) {
+    return false;
+  }
+  const std::size_t idx = detail::find_apid(static_cast<std::uint16_t>(apid));
+  const bool tc = idx < kApidCount && kApids[idx].telecommand;
+  const auto word0 = static_cast<std::uint16_t>((tc ? 0x1000U : 0U) | 0x0800U |
+                                                (static_cast<std::uint16_t>(apid) & 0x07FFU));
+  const auto word1 = static_cast<std::uint16_t>(0xC000U | (seq & kSequenceMask));
+  w->p = out;
+  w->pos = 0;
+  w->u16(word0);
+  w->u16(word1);
+  w->u16(static_cast<std::uint16_t>(*total - kPrimaryHeaderBytes - 1U));
+  w->u16(t.week);
+  w->u64(t.tow_ns);
+  return true;
+}
+
+EncodeResult finish(Writer* w, std::size_t total) {
+  const std::uint16_t crc = crc16(w->p, w->pos);
+  w->u16(crc);
+  return (w->pos == total) ? EncodeResult{HalStatus::Ok, total}
+                           : EncodeResult{HalStatus::InvalidArgument, 0};
+}
+
+constexpr EncodeResult kTooSmall{HalStatus::BufferTooSmall, 0};
+constexpr EncodeResult kInvalid{HalStatus::InvalidArgument, 0};
+
+bool time_ok(const GpsTime& t) {
+  return t.tow_ns < kNanosecondsPerWeek;
+}
+
+template <std::size_t N>
+void put_all(Writer* w, const std::array<double, N>& v) {
+  for (std::size_t i = 0; i < N; ++i) {
+    w->f64(v[i]);
+  }
+}
+
+}  // namespace
+
+EncodeResult encode(const Measurement& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
+  if (p.n_channels > kMaxChannels || !time_ok(p.time)) {
+    return kInvalid;
+  }
+  Writer w{};
+  std::size_t total = 0;
+  if (!begin(Apid::Measurement, p.time, seq, detail::kMeasurementFixed + p.n_channels * kMeasurementChannelBytes,
+             out, cap, &w, &total)) {
+    return kTooSmall;
+  }
+  w.u8(p.n_channels);
+  w.u8(0);
+  for (std::size_t i = 0; i < p.n_channels; ++i) {  // bounded by kMaxChannels
+    const MeasurementChannel& c = p.channels[i];
+    w.u8(c.prn);
+    w.u8(c.flags);
+    w.u8(c.cycle_slips);
+    w.u8(0);
+    put_all(&w, c.cn0_dbhz);
+    put_all(&w, c.sd_cycles);
+  }
+  return finish(&w, total);
+}
+
+EncodeResult encode(const Navigation& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
+  if (!time_ok(p.time)) {
+    return kInvalid;
+  }
+  Writer w{};
+  std::size_t total = 0;
+  if (!begin(Apid::Navigation, p.time, seq, 49, out, cap, &w, &total)) {
+    return kTooSmall;
+  }
+  w.u8(p.valid);
+  put_all(&w, p.position_m);
+  put_all(&w, p.velocity_mps);
+  return finish(&w, total);
+}
+
+EncodeResult encode(const Ephemeris& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
+  if (!time_ok(p.time)) {
+    return kInvalid;
+  }
+  Writer w{};
+  std::size_t total = 0;
+  if (!begin(Apid::Ephemeris, p.time, seq, 133, out, cap, &w, &total)) {
+    return kTooSmall;
+  }
+  w.u8(p.prn);
+  w.u8(p.health);
+  w.u8(p.iode);
+  w.u16(p.toe_week);
+  w.f64(p.toe_s);
+  w.f64(p.sqrt_a);
+  w.f64(p.e);
+  w.f64(p.i0);
+  w.f64(p.omega0);
+  w.f64(p.omega_dot);
+  w.f64(p.omega);
+  w.f64(p.m0);
+  w.f64(p.delta_n);
+  w.f64(p.idot);
+  w.f64(p.cuc);
+  w.f64(p.cus);
+  w.f64(p.crc);
+  w.f64(p.crs);
+  w.f64(p.cic);
+  w.f64(p.cis);
+  return finish(&w, total);
+}
+
+EncodeResult encode(const AttitudeReference& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
+  if (!time_ok(p.time)) {
+    return kInvalid;
+  }
+  Writer w{};
+  std::size_t total = 0;
+  if (!begin(Apid::AttitudeReference, p.time, seq, 32, out, cap, &w, &total)) {
+    return kTooSmall;
+  }
+  put_all(&w, p.q);
+  return finish(&w, total);
+}
+
+EncodeResult encode(const Telecommand& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
+  if (!time_ok(p.time)) {
+    return kInvalid;
+  }
+  Writer w{};
+  std::size_t total = 0;
+  if (!begin(Apid::Telecommand, p.time, seq, 12, out, cap, &w, &total)) {
+    return kTooSmall;
+  }
+  w.u8(static_cast<std::uint8_t>(p.opcode));
+  w.u8(p.arg);
+  w.u16(p.epoch.week);
+  w.u64(p.epoch.tow_ns);
+  return finish(&w, total);
+}
+
+EncodeResult encode(const TmAttitude& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
+  if (!time_ok(p.time)) {
+    return kInvalid;
+  }
+  Writer w{};
+  std::size_t total = 0;
+  if (!begin(Apid::TmAttitude, p.time, seq, 84, out, cap, &w, &total)) {
+    return kTooSmall;
+  }
+  w.u8(p.mode);
+  w.u8(p.n_sv);
+  w.u8(p.raw_valid);
+  put_all(&w, p.raw_q);
+  w.f64(p.raw_loss);
+  w.u8(p.cal_valid);
+  put_all(&w, p.cal_q);
+  w.f64(p.cal_loss);
+  return finish(&w, total);
+}
+
+EncodeResult encode(const TmLos& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
+  if (p.n_channels > kMaxChannels || !time_ok(p.time)) {
+    return kInvalid;
+  }
+  Writer w{};
+  std::size_t total = 0;
+  if (!begin(Apid::TmLos, p.time, seq, detail::kLosFixed + p.n_channels * kLosChannelBytes, out, cap, &w,
+             &total)) {
+    return kTooSmall;
+  }
+  w.u8(p.n_channels);
+  for (std::size_t i = 0; i < p.n_channels; ++i) {  // bounded by kMaxChannels
+    const TmLosChannel& c = p.channels[i];
+    w.u8(c.prn);
+    put_all(&w, c.raw);
+    w.u8(c.cal_valid);
+    put_all(&w, c.cal);
+  }
+  return finish(&w, total);
+}
+
+EncodeResult encode(const TmCalibration& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
+  if (!time_ok(p.time)) {
+    return kInvalid;
+  }
+  Writer w{};
+  std::size_t total = 0;
+  if (!begin(Apid::TmCalibration, p.time, seq, 24, out, cap, &w, &total)) {
+    return kTooSmall;
+  }
+  w.u8(p.mode);
+  w.u8(p.state);
+  w.u16(p.window_epochs);
+  w.u16(p.outer_iteration);
+  w.u16(p.lm_iteration);
+  w.f64(p.loss);
+  w.f64(p.mu);
+  return finish(&w, total);
+}
+
+EncodeResult encode(const TmEvent& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
+  if (p.n_args > kMaxEventArgs || !time_ok(p.time)) {
+    return kInvalid;
+  }
+  Writer w{};
+  std::size_t total = 0;
+  if (!begin(Apid::TmEvent, p.time, seq, 36, out, cap, &w, &total)) {
+    return kTooSmall;
+  }
+  w.u16(p.id);
+  w.u8(p.severity);
+  w.u8(p.n_args);
+  put_all(&w, p.args);
+  return finish(&w, total);
+}
+
+EncodeResult encode(const TmHealth& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
+  if (!time_ok(p.time)) {
+    return kInvalid;
+  }
+  Writer w{};
+  std::size_t total = 0;
+  if (!begin(Apid::TmHealth, p.time, seq, 64, out, cap, &w, &total)) {
+    return kTooSmall;
+  }
+  for (std::size_t i = 0; i < kHealthCounters; ++i) {
+    w.u32(p.counters[i]);
+  }
+  return finish(&w, total);
+}
+
+EncodeResult encode(const Packet& p, std::uint8_t* out, std::size_t cap) {
+  const std::uint16_t s = p.sequence_count;
+  switch (p.apid) {
+    case Apid::Measurement:
+      return encode(p.body.measurement, s, out, cap);
+    case Apid::Navigation:
+      return encode(p.body.navigation, s, out, cap);
+    case Apid::Ephemeris:
+      return encode(p.body.ephemeris, s, out, cap);
+    case Apid::AttitudeReference:
+      return encode(p.body.attitude_reference, s, out, cap);
+    case Apid::Telecommand:
+      return encode(p.body.telecommand, s, out, cap);
+    case Apid::TmAttitude:
+      return encode(p.body.tm_attitude, s, out, cap);
+    case Apid::TmLos:
+      return encode(p.body.tm_los, s, out, cap);
+    case Apid::TmCalibration:
+      return encode(p.body.tm_calibration, s, out, cap);
+    case Apid::TmEvent:
+      return encode(p.body.tm_event, s, out, cap);
+    case Apid::TmHealth:
+      return encode(p.body.tm_health, s, out, cap);
+  }
+  return kInvalid;
+}
+
+bool apid_is_known(std::uint16_t raw) {
+  return detail::find_apid(raw) < kApidCount;
+}
+
+std::size_t apid_index(Apid apid) {
+  const std::size_t i = detail::find_apid(static_cast<std::uint16_t>(apid));
+  return i < kApidCount ? i : 0;
+}
+
+bool apid_is_telecommand(Apid apid) {
+  const std::size_t i = detail::find_apid(static_cast<std::uint16_t>(apid));
+  return i < kApidCount && kApids[i].telecommand;
+}
+
+const char* apid_name(Apid apid) {
+  const std::size_t i = detail::find_apid(static_cast<std::uint16_t>(apid));
+  return i < kApidCount ? kApids[i].name : "unknown";
+}
+
+std::size_t apid_min_bytes(Apid apid) {
+  const std::size_t i = detail::find_apid(static_cast<std::uint16_t>(apid));
+  return i < kApidCount ? kHeaderBytes + kApids[i].min_user + kCrcBytes : 0;
+}
+
+std::size_t apid_max_bytes(Apid apid) {
+  const std::size_t i = detail::find_apid(static_cast<std::uint16_t>(apid));
+  return i < kApidCount ? kHeaderBytes + kApids[i].max_user + kCrcBytes : 0;
+}
+
+}  // namespace gpsatt::hal
