@@ -290,8 +290,9 @@ std::optional<double> comp(const std::optional<Eigen::Vector3d>& v, int i) {
 }
 
 std::optional<double> ratio(const std::optional<double>& after, const std::optional<double>& before) {
-  if (!after || !before || !(*before > 0.0)) return std::nullopt;
-  return *after / *before;
+  // Of magnitudes: the thesis tabulates magnitudes; the project's components carry a sign.
+  if (!after || !before || !(std::fabs(*before) > 0.0)) return std::nullopt;
+  return std::fabs(*after) / std::fabs(*before);
 }
 
 void vector_table(std::ostringstream& o, const Report& r, const char* title,
@@ -336,7 +337,7 @@ std::string report_markdown(const Report& r) {
   std::ostringstream o;
   const ThesisCase* t = r.thesis;
   o << "# Evaluation of " << r.scenario.name << "\n\n";
-  o << "- scenario: `" << r.scenario.name << "` (from the " << r.scenario.name_source << ")";
+  o << "- scenario: `" << r.scenario.name << "` (name from " << r.scenario.name_source << ")";
   if (r.scenario.calibration_mode) o << ", calibration mode " << *r.scenario.calibration_mode;
   if (r.scenario.multipath_enabled) o << ", multipath " << (*r.scenario.multipath_enabled ? "on" : "off");
   if (r.scenario.noise_enabled) o << ", noise " << (*r.scenario.noise_enabled ? "on" : "off");

@@ -1,0 +1,17 @@
+# The evaluation's tests (docs/evaluation.md): unit tests of gpsatt_eval and
+# an end-to-end run of gpsatt-eval and tools/plots.py on a synthetic run.
+gpsatt_add_test(eval SOURCES
+  test_eval_figures.cpp
+  test_eval_run_data.cpp
+  test_eval_report.cpp
+  LIBS gpsatt_eval HOST_ONLY)
+
+if(GPSATT_HOST_PROGRAMS AND TARGET gpsatt-eval)
+  add_test(NAME eval_end_to_end
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_eval_run.py
+      --eval $<TARGET_FILE:gpsatt-eval>
+      --plots ${CMAKE_CURRENT_SOURCE_DIR}/../../tools/plots.py
+      --summary ${CMAKE_CURRENT_SOURCE_DIR}/../../tools/suite_summary.py
+      --work ${CMAKE_CURRENT_BINARY_DIR}/eval_e2e)
+  set_tests_properties(eval_end_to_end PROPERTIES LABELS "integration;host")
+endif()
