@@ -22,6 +22,11 @@ option(GPSATT_TESTS "Build the CppUTest suites" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 include(FlightRules)
+# A cross toolchain file may name its target's module (start-up code, linker
+# script, target CppUTest, the gpsatt_target_* hooks): cmake/Target*.cmake.
+if(GPSATT_TARGET_MODULE)
+  include(${GPSATT_TARGET_MODULE})
+endif()
 if(GPSATT_TESTS)
   include(CppUTest)
   enable_testing()

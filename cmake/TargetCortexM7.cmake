@@ -1,0 +1,85 @@
+# The Cortex-M7 target (included from the top CMakeLists.txt when the
+# toolchain file cmake/toolchain-cortex-m7.cmake names it).
+#
+# - the start-up object and linker script every image links (cmake/cortex-m7/)
+# - CppUTest built from Debian's source package into the build tree, once
+# - gpsatt_target_test_executable(<exe>): a CppUTest image
+# - gpsatt_target_flight_image(<exe>): the flight image (no CppUTest, no heap)
+# - gpsatt_target_rules(): the footprint check of gpsatt_flight_image
+set(GPSATT_CM7_DIR ${CMAKE_CURRENT_LIST_DIR}/cortex-m7)
+set(GPSATT_CM7_LINKER_SCRIPT ${GPSATT_CM7_DIR}/mps2-an500.ld)
+if(EXISTS /usr/bin/python3)
+  set(GPSATT_CM7_PYTHON /usr/bin/python3)
+else()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+  set(GPSATT_CM7_PYTHON ${Python3_EXECUTABLE})
+endif()
+
+# newlib's Arm <fenv.h> has no FE_* macros: the test runner goes without the
+# IEEE-754 plugin here (tests/support/main.cpp).
+add_compile_definitions(CPPUTEST_NO_FENV)
+
+# CppUTest for this target: built from Debian's source package on the first
+# configure, cached in the build tree (set GPSATT_CPPUTEST_PREFIX to use
+# another build of it).
+if(GPSATT_TESTS)
+  set(GPSATT_CPPUTEST_PREFIX ${CMAKE_BINARY_DIR}/_deps/cpputest-cortex-m7
+      CACHE PATH "CppUTest built for the Cortex-M7")
+  if(NOT EXISTS ${GPSATT_CPPUTEST_PREFIX}/lib/libCppUTest.a
+     OR NOT EXISTS ${GPSATT_CPPUTEST_PREFIX}/lib/libCppUTestExt.a)
+    message(STATUS "CppUTest for the Cortex-M7: fetching Debian's source package and building it (once)")
+    execute_process(
+      COMMAND ${GPSATT_CM7_PYTHON} ${GPSATT_CM7_DIR}/build_cpputest.py
+              --work ${CMAKE_BINARY_DIR}/_deps/cpputest-work
+              --prefix ${GPSATT_CPPUTEST_PREFIX}
+              --toolchain ${CMAKE_TOOLCHAIN_FILE}
+      RESULT_VARIABLE rc)
+    if(NOT rc EQUAL 0)
+      message(FATAL_ERROR "CppUTest for the Cortex-M7 could not be built (see above); "
+                          "it needs the deb-src of the system's apt sources and dpkg-dev")
+    endif()
+  endif()
+endif()
+
+# The start-up code (vector table, reset and fault handlers, semihosting exit).
+add_library(gpsatt_cm7_startup OBJECT ${GPSATT_CM7_DIR}/startup.c)
+target_compile_options(gpsatt_cm7_startup PRIVATE -Wall -Wextra -Werror)
+
+# Common link set-up of an image: start-up object, linker script, semihosting
+# syscalls (librdimon_nano), a map file next to the image.
+function(gpsatt_cm7_image target)
+  target_sources(${target} PRIVATE $<TARGET_OBJECTS:gpsatt_cm7_startup>)
+  target_link_options(${target} PRIVATE
+    -T${GPSATT_CM7_LINKER_SCRIPT}
+    -Wl,-Map=$<TARGET_FILE:${target}>.map
+    -Wl,--print-memory-usage
+    --specs=rdimon.specs)  # librdimon_nano in newlib's link group (crt0 stays out: -nostartfiles)
+  set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${GPSATT_CM7_LINKER_SCRIPT})
+endfunction()
+
+# A CppUTest image: CppUTest prints doubles, so nano's printf keeps floats.
+function(gpsatt_target_test_executable target)
+  gpsatt_cm7_image(${target})
+  target_link_options(${target} PRIVATE -u _printf_float)
+endfunction()
+
+# The flight image: the flight code with the start-up code, nothing else.
+function(gpsatt_target_flight_image target)
+  gpsatt_cm7_image(${target})
+endfunction()
+
+# The footprint check of the flight image (label footprint), and its self-test
+# (the check must fail over a budget).
+function(gpsatt_target_rules)
+  if(NOT TARGET gpsatt_flight_image)
+    return()
+  endif()
+  set(check ${CMAKE_CURRENT_SOURCE_DIR}/check_footprint.py)
+  set(budgets ${PROJECT_SOURCE_DIR}/config/budgets.toml)
+  add_test(NAME footprint
+    COMMAND ${GPSATT_PYTHON} ${check} --size ${GPSATT_SIZE} ${budgets} $<TARGET_FILE:gpsatt_flight_image>)
+  add_test(NAME footprint_selftest
+    COMMAND ${GPSATT_PYTHON} ${check} --expect-violations --flash-budget 16 --ram-budget 16
+            --size ${GPSATT_SIZE} ${budgets} $<TARGET_FILE:gpsatt_flight_image>)
+  set_tests_properties(footprint footprint_selftest PROPERTIES LABELS "footprint;rules")
+endfunction()

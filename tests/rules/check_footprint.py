@@ -1,0 +1,78 @@
+#!/usr/bin/env python3
+"""Footprint of the cortex-m7 flight image against its budgets.
+
+usage: check_footprint.py [--expect-violations] [--flash-budget N] [--ram-budget N]
+                          --size SIZE BUDGETS.toml IMAGE.elf
+Runs SIZE (arm-none-eabi-size, Berkeley format) on the image and prints
+  footprint cortex-m7 flight image: text=T data=D bss=B flash=T+D (budget F) ram=D+B (budget R)
+Flash is text + data (the load image), RAM is data + bss (static storage; the
+stack is budgeted per frame by the stack report). The budgets come from
+[footprint] flash_bytes and ram_bytes of BUDGETS.toml unless given on the
+command line. Exit 0 within budget, 1 over it, 2 on a usage or tool error.
+With --expect-violations (the check's own test, run with a tiny budget) exit
+0 only if the check failed, so that a broken check cannot pass.
+"""
+import argparse
+import subprocess
+import sys
+import tomllib
+
+
+def measure(size_tool, image):
+    out = subprocess.run([size_tool, "-B", "-d", image], check=True,
+                         capture_output=True, text=True).stdout.splitlines()
+    # "   text    data     bss     dec     hex filename" then one line of numbers
+    if len(out) < 2:
+        raise ValueError(f"unexpected output of {size_tool}: {out!r}")
+    fields = out[1].split()
+    return int(fields[0]), int(fields[1]), int(fields[2])
+
+
+def check(args):
+    with open(args.budgets, "rb") as f:
+        budgets = tomllib.load(f)["footprint"]
+    flash_budget = args.flash_budget if args.flash_budget is not None else int(budgets["flash_bytes"])
+    ram_budget = args.ram_budget if args.ram_budget is not None else int(budgets["ram_bytes"])
+    try:
+        text, data, bss = measure(args.size, args.image)
+    except (OSError, subprocess.CalledProcessError, ValueError) as e:
+        print(f"check_footprint: cannot measure {args.image}: {e}", file=sys.stderr)
+        return 2
+    flash, ram = text + data, data + bss
+    print(f"footprint cortex-m7 flight image: text={text} data={data} bss={bss} "
+          f"flash={flash} (budget {flash_budget}) ram={ram} (budget {ram_budget})")
+    failed = False
+    if flash > flash_budget:
+        print(f"OVER BUDGET: flash {flash} B > {flash_budget} B")
+        failed = True
+    if ram > ram_budget:
+        print(f"OVER BUDGET: ram {ram} B > {ram_budget} B")
+        failed = True
+    if failed:
+        print("footprint check FAILED")
+        return 1
+    print("footprint check passed")
+    return 0
+
+
+def main():
+    ap = argparse.ArgumentParser(usage=__doc__.split("\n")[2].strip())
+    ap.add_argument("--expect-violations", action="store_true")
+    ap.add_argument("--flash-budget", type=int)
+    ap.add_argument("--ram-budget", type=int)
+    ap.add_argument("--size", required=True)
+    ap.add_argument("budgets")
+    ap.add_argument("image")
+    args = ap.parse_args()
+    rc = check(args)
+    if args.expect_violations:
+        if rc == 1:
+            print("the footprint check caught the image over the given budget, as it must")
+            return 0
+        print("the footprint check did NOT fail over the given budget")
+        return 1
+    return rc
+
+
+if __name__ == "__main__":
+    sys.exit(main())
