@@ -1,0 +1,473 @@
+// A generic fixed-size Levenberg-Marquardt least-squares solver.
+//
+// Minimises the sum of squared residuals of a Model over its training
+// samples. The Jacobian is never stored whole: the normal equations J^T J
+// (packed lower triangle) and J^T r are accumulated sample by sample, and
+// the damped system (J^T J + mu I) h = -J^T r is solved in place by an
+// unblocked Cholesky (packed_cholesky.hpp). A failed factorisation or a
+// non-finite trial raises the damping like any rejected step. step(budget)
+// runs at most `budget` iterations, so training spreads over frames.
+// See fsw/calib/README.md for the algorithm and its stopping rules.
+//
+// The Model concept (all members const, none may allocate):
+//   static constexpr std::size_t kResiduals;   // residuals per sample
+//   static constexpr std::size_t kMaxSamples;  // sample capacity (bounds the loops)
+//   std::size_t parameter_count() const;       // 1..NP
+//   std::size_t sample_count() const;          // <= kMaxSamples
+//   bool is_validation(std::size_t i) const;   // held out of the fit
+//   Status residuals(std::size_t i, const double* params, double* r) const;
+//   Status residuals_and_jacobian(std::size_t i, const double* params, double* r,
+//                                 double* rows, std::size_t stride) const;
+//     r[k] (k < kResiduals) residual k of sample i; rows[k * stride + p] =
+//     d r[k] / d params[p] (p < parameter_count()). A Status other than Ok,
+//     or any non-finite value, marks the parameters as unusable.
+//
+// Memory: the solver object holds everything (about 8 (NP^2 / 2 + 8 NP)
+// bytes; 177 KiB for NP = 202) and must be statically allocated.
+#pragma once
+
+#include "fsw/calib/packed_cholesky.hpp"
+#include "fsw/core/status.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+namespace gpsatt::calib {
+
+enum class DampingRule : std::uint8_t {
+  Trainlm,  // MATLAB trainlm: mu x mu_decrease on success, x mu_increase on failure
+  Nielsen,  // Nielsen (1999): mu x max(1/3, 1 - (2 rho - 1)^3) on success, x nu (2, 4, 8...) on failure
+};
+
+enum class LmState : std::uint8_t {
+  Idle,            // not started
+  Running,         // more iterations to do
+  LossGoal,        // training mse reached the goal
+  GradientMin,     // gradient norm below the minimum
+  DampingMax,      // mu exceeded mu_max without an improving step
+  IterationLimit,  // max_iterations accepted steps done
+  ValidationStop,  // validation mse rose max_validation_fails times in a row
+  NotFinite,       // the model gave a non-finite value at the accepted parameters
+};
+
+constexpr const char* lm_state_name(LmState s) {
+  switch (s) {
+    case LmState::Idle:
+      return "idle";
+    case LmState::Running:
+      return "running";
+    case LmState::LossGoal:
+      return "loss-goal";
+    case LmState::GradientMin:
+      return "gradient-min";
+    case LmState::DampingMax:
+      return "damping-max";
+    case LmState::IterationLimit:
+      return "iteration-limit";
+    case LmState::ValidationStop:
+      return "validation-stop";
+    case LmState::NotFinite:
+      return "not-finite";
+  }
+  return "unknown";
+}
+
+struct LmSettings {
+  DampingRule rule = DampingRule::Trainlm;
+  double mu_initial = 0.01;     // trainlm's mu (and the thesis's)
+  double mu_decrease = 0.1;     // trainlm's mu_dec (Trainlm rule only)
+  double mu_increase = 10.0;    // trainlm's mu_inc (Trainlm rule only)
+  double mu_min = 1e-20;        // floor after successes, keeps the trials per iteration bounded
+  double mu_max = 1e10;         // trainlm's mu_max: stop beyond it
+  double loss_goal = 0.0;       // training mse (squared residual units) at which to stop
+  double gradient_min = 1e-14;  // 2-norm of the mse gradient at which to stop
+  std::size_t max_iterations = 100;       // accepted steps in all
+  std::size_t max_validation_fails = 6;   // trainlm's max_fail
+};
+
+// True when every field is in its documented range.
+constexpr bool lm_settings_valid(const LmSettings& s) {
+  return s.mu_initial > 0.0 && s.mu_min > 0.0 && s.mu_min <= s.mu_initial &&
+         s.mu_initial <= s.mu_max && s.mu_max < 1e300 && s.mu_decrease > 0.0 &&
+         s.mu_decrease < 1.0 && s.mu_increase > 1.0 && s.loss_goal >= 0.0 &&
+         s.gradient_min >= 0.0 && s.max_validation_fails > 0;
+}
+
+template <typename Model, std::size_t NP>
+class LevenbergMarquardt {
+ public:
+  static constexpr std::size_t kMaxParameters = NP;
+  static constexpr std::size_t kResiduals = Model::kResiduals;
+  static constexpr std::size_t kMaxSamples = Model::kMaxSamples;
+  static constexpr std::size_t kPackedSize = packed_size(NP);
+  // Damping increases tried in one iteration before giving up on it. mu
+  // reaches mu_max from mu_min = 1e-20 in 30 Trainlm failures, fewer with Nielsen's.
+  static constexpr std::size_t kMaxTrials = 64;
+
+  static_assert(NP > 0, "the solver needs a parameter capacity");
+  static_assert(kResiduals > 0, "a sample has at least one residual");
+  static_assert(kMaxSamples > 0, "the model needs a sample capacity");
+
+  // Checks the model and the settings, copies the initial parameters and
+  // evaluates the starting losses. InvalidArgument (state Idle) on a bad
+  // model, settings or no training sample; NotFinite (state NotFinite) if
+  // the model is not finite at the initial parameters.
+  Status start(const Model* model, const double* initial, const LmSettings& settings) {
+    state_ = LmState::Idle;
+    model_ = nullptr;
+    if (model == nullptr || initial == nullptr || !lm_settings_valid(settings)) {
+      return Status::InvalidArgument;
+    }
+    const std::size_t n = model->parameter_count();
+    const std::size_t samples = model->sample_count();
+    if (n == 0 || n > NP || samples > kMaxSamples) {
+      return Status::InvalidArgument;
+    }
+    std::size_t train = 0;
+    std::size_t valid = 0;
+    for (std::size_t i = 0; i < samples && i < kMaxSamples; ++i) {
+      if (model->is_validation(i)) {
+        ++valid;
+      } else {
+        ++train;
+      }
+    }
+    if (train == 0) {
+      return Status::InvalidArgument;
+    }
+    model_ = model;
+    settings_ = settings;
+    n_ = n;
+    samples_ = samples;
+    train_residuals_ = train * kResiduals;
+    valid_residuals_ = valid * kResiduals;
+    for (std::size_t p = 0; p < n_ && p < NP; ++p) {
+      w_[p] = initial[p];
+      best_[p] = initial[p];
+    }
+    mu_ = settings.mu_initial;
+    nu_ = 2.0;
+    iterations_ = 0;
+    trials_ = 0;
+    rejected_ = 0;
+    factor_failures_ = 0;
+    non_finite_trials_ = 0;
+    validation_fails_ = 0;
+    gradient_norm_ = 0.0;
+    if (sum_of_squares(w_.data(), false, &sse_) != Status::Ok ||
+        (valid > 0 && sum_of_squares(w_.data(), true, &validation_sse_) != Status::Ok)) {
+      state_ = LmState::NotFinite;
+      return Status::NotFinite;
+    }
+    if (valid == 0) {
+      validation_sse_ = 0.0;
+    }
+    best_sse_ = sse_;
+    best_validation_sse_ = validation_sse_;
+    state_ = LmState::Running;
+    if (training_mse() <= settings_.loss_goal) {
+      state_ = LmState::LossGoal;
+    } else if (settings_.max_iterations == 0) {
+      state_ = LmState::IterationLimit;
+    }
+    return Status::Ok;
+  }
+
+  // Runs at most `budget` iterations (each one normal-equation pass and up
+  // to kMaxTrials damped solves); returns the state after them. Calls after
+  // the end change nothing.
+  LmState step(std::size_t budget) {
+    for (std::size_t b = 0; b < budget && state_ == LmState::Running; ++b) {
+      iterate();
+    }
+    return state_;
+  }
+
+  LmState state() const { return state_; }
+  bool running() const { return state_ == LmState::Running; }
+  // The current parameters; after the end, the best ones (lowest validation
+  // mse when there is a validation subset, else the last accepted).
+  const double* parameters() const { return w_.data(); }
+  std::size_t parameter_count() const { return n_; }
+  std::size_t iterations() const { return iterations_; }  // accepted steps
+  std::size_t trials() const { return trials_; }          // damped solves tried
+  std::size_t rejected_trials() const { return rejected_; }
+  std::size_t factor_failures() const { return factor_failures_; }
+  std::size_t non_finite_trials() const { return non_finite_trials_; }
+  std::size_t validation_fails() const { return validation_fails_; }
+  double mu() const { return mu_; }
+  double gradient_norm() const { return gradient_norm_; }  // of the mse, last pass
+  double training_mse() const { return sse_ / static_cast<double>(train_residuals_); }
+  double validation_mse() const {
+    return valid_residuals_ == 0 ? 0.0 : validation_sse_ / static_cast<double>(valid_residuals_);
+  }
+  bool has_validation() const { return valid_residuals_ > 0; }
+
+ private:
+  // One iteration: the normal equations at w_, then damped trials until one
+  // lowers the training loss (accepted) or mu passes mu_max.
+  void iterate() {
+    if (accumulate() != Status::Ok) {
+      finish(LmState::NotFinite);
+      return;
+    }
+    if (gradient_norm_ <= settings_.gradient_min) {
+      finish(LmState::GradientMin);
+      return;
+    }
+    double trial_sse = 0.0;
+    bool accepted = false;
+    std::size_t factored = n_;  // how far the last factorisation got
+    for (std::size_t t = 0; t < kMaxTrials && mu_ <= settings_.mu_max; ++t) {
+      if (t > 0) {
+        packed_restore<NP>(packed_.data(), n_, factored, diagonal_.data(), mu_);
+      } else {
+        add_to_diagonal(mu_);
+      }
+      ++trials_;
+      factored = packed_cholesky<NP>(packed_.data(), n_);
+      if (factored == n_ && try_step(&trial_sse)) {
+        accepted = true;
+        break;
+      }
+      if (factored != n_) {
+        ++factor_failures_;
+      }
+      ++rejected_;
+      raise_damping();
+    }
+    if (!accepted) {
+      finish(LmState::DampingMax);
+      return;
+    }
+    accept(trial_sse);
+  }
+
+  // Solves for the step with the factor in packed_, evaluates the trial
+  // parameters; true if they lower the training loss.
+  bool try_step(double* trial_sse) {
+    for (std::size_t p = 0; p < n_ && p < NP; ++p) {
+      step_[p] = -gradient_[p];
+    }
+    packed_cholesky_solve<NP>(packed_.data(), n_, step_.data());
+    for (std::size_t p = 0; p < n_ && p < NP; ++p) {
+      if (!std::isfinite(step_[p])) {
+        ++non_finite_trials_;
+        return false;
+      }
+      trial_[p] = w_[p] + step_[p];
+    }
+    if (sum_of_squares(trial_.data(), false, trial_sse) != Status::Ok) {
+      ++non_finite_trials_;
+      return false;
+    }
+    if (!(*trial_sse < sse_)) {
+      return false;
+    }
+    if (settings_.rule == DampingRule::Nielsen) {
+      // Gain ratio: actual over predicted reduction of F = sse / 2, the
+      // prediction of the linear model 1/2 h^T (mu h - g).
+      double predicted = 0.0;
+      for (std::size_t p = 0; p < n_ && p < NP; ++p) {
+        predicted += step_[p] * (mu_ * step_[p] - gradient_[p]);
+      }
+      predicted *= 0.5;
+      const double actual = 0.5 * (sse_ - *trial_sse);
+      const double rho = (predicted > 0.0 && actual < predicted * 1e300) ? actual / predicted : 1.0;
+      const double c = 2.0 * rho - 1.0;
+      double factor = 1.0 - c * c * c;
+      if (factor < 1.0 / 3.0) {
+        factor = 1.0 / 3.0;
+      }
+      next_mu_ = mu_ * factor;
+    } else {
+      next_mu_ = mu_ * settings_.mu_decrease;
+    }
+    return true;
+  }
+
+  void raise_damping() {
+    if (settings_.rule == DampingRule::Nielsen) {
+      mu_ *= nu_;
+      nu_ *= 2.0;
+    } else {
+      mu_ *= settings_.mu_increase;
+    }
+  }
+
+  void accept(double trial_sse) {
+    for (std::size_t p = 0; p < n_ && p < NP; ++p) {
+      w_[p] = trial_[p];
+    }
+    sse_ = trial_sse;
+    mu_ = next_mu_ < settings_.mu_min ? settings_.mu_min : next_mu_;
+    nu_ = 2.0;
+    ++iterations_;
+    if (valid_residuals_ > 0) {
+      double vsse = 0.0;
+      if (sum_of_squares(w_.data(), true, &vsse) != Status::Ok) {
+        // A validation sample the candidate cannot evaluate: count it as a rise.
+        ++validation_fails_;
+      } else {
+        validation_sse_ = vsse;
+        if (vsse < best_validation_sse_) {
+          keep_best();
+          validation_fails_ = 0;
+        } else if (vsse > best_validation_sse_) {
+          ++validation_fails_;
+        }
+      }
+      if (validation_fails_ >= settings_.max_validation_fails) {
+        finish(LmState::ValidationStop);
+        return;
+      }
+    } else {
+      keep_best();
+    }
+    if (training_mse() <= settings_.loss_goal) {
+      finish(LmState::LossGoal);
+    } else if (iterations_ >= settings_.max_iterations) {
+      finish(LmState::IterationLimit);
+    }
+  }
+
+  void keep_best() {
+    for (std::size_t p = 0; p < n_ && p < NP; ++p) {
+      best_[p] = w_[p];
+    }
+    best_sse_ = sse_;
+    best_validation_sse_ = validation_sse_;
+  }
+
+  // Ends the run on the best parameters.
+  void finish(LmState why) {
+    for (std::size_t p = 0; p < n_ && p < NP; ++p) {
+      w_[p] = best_[p];
+    }
+    sse_ = best_sse_;
+    validation_sse_ = best_validation_sse_;
+    state_ = why;
+  }
+
+  void add_to_diagonal(double mu) {
+    for (std::size_t p = 0; p < n_ && p < NP; ++p) {
+      packed_[packed_index(p, p)] = diagonal_[p] + mu;
+    }
+  }
+
+  // J^T J (packed_, its diagonal also in diagonal_), J^T r (gradient_) and
+  // the mse gradient's norm at w_, over the training samples.
+  Status accumulate() {
+    const std::size_t packed_n = packed_size(n_);
+    for (std::size_t e = 0; e < packed_n && e < kPackedSize; ++e) {
+      packed_[e] = 0.0;
+    }
+    for (std::size_t p = 0; p < n_ && p < NP; ++p) {
+      gradient_[p] = 0.0;
+    }
+    for (std::size_t i = 0; i < samples_ && i < kMaxSamples; ++i) {
+      if (model_->is_validation(i)) {
+        continue;
+      }
+      if (model_->residuals_and_jacobian(i, w_.data(), residual_.data(), rows_.data(), NP) !=
+          Status::Ok) {
+        return Status::NotFinite;
+      }
+      for (std::size_t k = 0; k < kResiduals; ++k) {
+        const double rk = residual_[k];
+        const double* row = rows_.data() + k * NP;
+        if (!std::isfinite(rk)) {
+          return Status::NotFinite;
+        }
+        for (std::size_t p = 0; p < n_ && p < NP; ++p) {
+          if (!std::isfinite(row[p])) {
+            return Status::NotFinite;
+          }
+        }
+        for (std::size_t p = 0; p < n_ && p < NP; ++p) {
+          const double jp = row[p];
+          if (jp == 0.0) {
+            continue;  // the network's output rows are half zeros
+          }
+          gradient_[p] += jp * rk;
+          double* packed_row = packed_.data() + packed_index(p, 0);
+          for (std::size_t c = 0; c <= p; ++c) {
+            packed_row[c] += jp * row[c];
+          }
+        }
+      }
+    }
+    double g2 = 0.0;
+    for (std::size_t p = 0; p < n_ && p < NP; ++p) {
+      diagonal_[p] = packed_[packed_index(p, p)];
+      g2 += gradient_[p] * gradient_[p];
+    }
+    if (!std::isfinite(g2)) {
+      return Status::NotFinite;
+    }
+    gradient_norm_ = 2.0 * std::sqrt(g2) / static_cast<double>(train_residuals_);
+    return Status::Ok;
+  }
+
+  // Sum of squared residuals over the training (or validation) samples.
+  Status sum_of_squares(const double* params, bool validation, double* out) {
+    double sse = 0.0;
+    for (std::size_t i = 0; i < samples_ && i < kMaxSamples; ++i) {
+      if (model_->is_validation(i) != validation) {
+        continue;
+      }
+      if (model_->residuals(i, params, residual_.data()) != Status::Ok) {
+        return Status::NotFinite;
+      }
+      for (std::size_t k = 0; k < kResiduals; ++k) {
+        const double rk = residual_[k];
+        // Bounded so that the square cannot overflow.
+        if (!std::isfinite(rk) || std::fabs(rk) > 1e150) {
+          return Status::NotFinite;
+        }
+        sse += rk * rk;
+      }
+    }
+    if (!std::isfinite(sse)) {
+      return Status::NotFinite;
+    }
+    *out = sse;
+    return Status::Ok;
+  }
+
+  const Model* model_ = nullptr;
+  LmSettings settings_{};
+  LmState state_ = LmState::Idle;
+  std::size_t n_ = 0;
+  std::size_t samples_ = 0;
+  std::size_t train_residuals_ = 1;
+  std::size_t valid_residuals_ = 0;
+  double mu_ = 0.0;
+  double next_mu_ = 0.0;
+  double nu_ = 2.0;
+  double sse_ = 0.0;
+  double validation_sse_ = 0.0;
+  double best_sse_ = 0.0;
+  double best_validation_sse_ = 0.0;
+  double gradient_norm_ = 0.0;
+  std::size_t iterations_ = 0;
+  std::size_t trials_ = 0;
+  std::size_t rejected_ = 0;
+  std::size_t factor_failures_ = 0;
+  std::size_t non_finite_trials_ = 0;
+  std::size_t validation_fails_ = 0;
+
+  std::array<double, kPackedSize> packed_{};  // J^T J + mu I, then its factor
+  std::array<double, NP> diagonal_{};         // diag(J^T J), exact across retries
+  std::array<double, NP> gradient_{};         // J^T r
+  std::array<double, NP> step_{};             // h
+  std::array<double, NP> w_{};                // current parameters
+  std::array<double, NP> trial_{};            // w + h
+  std::array<double, NP> best_{};             // best so far
+  std::array<double, kResiduals * NP> rows_{};  // one sample's Jacobian rows
+  std::array<double, kResiduals> residual_{};
+};
+
+}  // namespace gpsatt::calib
