@@ -4,6 +4,14 @@ gpsatt_add_test(sim SOURCES
   test_kepler.cpp
   test_constellation.cpp
   test_broadcast_ephemeris.cpp
+  test_rng.cpp
+  test_legendre.cpp
+  test_multipath.cpp
+  test_attitude.cpp
+  test_visibility.cpp
+  test_measurement.cpp
+  test_scenario.cpp
+  test_simulator.cpp
   LIBS gpsatt_sim HOST_ONLY)
 if(TARGET test_sim)
   target_compile_definitions(test_sim PRIVATE GPSATT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
