@@ -22,7 +22,7 @@
 //     d r[k] / d params[p] (p < parameter_count()). A Status other than Ok,
 //     or any non-finite value, marks the parameters as unusable.
 //
-// Memory: the solver object holds everything (about 8 (NP^2 / 2 + 8 NP)
+// Memory: the solver object holds everything (about 8 (NP^2 / 2 + 8.5 NP)
 // bytes; 177 KiB for NP = 202) and must be statically allocated.
 #pragma once
 

@@ -121,7 +121,7 @@ TEST(MlpTraining, TheFlightSolverFitsItsMemoryBudget) {
   using Solver =
       LevenbergMarquardt<MlpFit<gpsatt::cap::kWindowEntries>, gpsatt::cap::kMaxMlpParameters>;
   // The packed normal matrix, 202 x 203 / 2 doubles = 164 024 bytes, is the
-  // bulk; seven parameter-sized vectors and two Jacobian rows add 14.5 KB.
+  // bulk; six parameter-sized vectors and two Jacobian rows add 12.9 KB.
   const std::size_t packed = 202 * 203 / 2 * sizeof(double);
   CHECK(sizeof(Solver) >= packed);
   CHECK(sizeof(Solver) < packed + 16 * 1024);
