@@ -1,0 +1,1 @@
+gpsatt_add_test(telemetry SOURCES test_telemetry.cpp)

@@ -1,0 +1,114 @@
+#include "fsw/telemetry/telemetry.hpp"
+#include "hal/decoder.hpp"
+
+#include <array>
+#include <cstring>
+
+#include "CppUTest/TestHarness.h"
+
+using gpsatt::Status;
+using gpsatt::telemetry::Telemetry;
+namespace hal = gpsatt::hal;
+
+namespace {
+
+// A link that records what is written, or refuses it.
+class CaptureLink final : public hal::Link {
+ public:
+  hal::IoResult read(std::uint8_t*, std::size_t) override { return {hal::HalStatus::WouldBlock, 0}; }
+  hal::IoResult write(const std::uint8_t* buf, std::size_t n) override {
+    if (refuse || size + n > bytes.size()) {
+      return {hal::HalStatus::IoError, 0};
+    }
+    std::memcpy(bytes.data() + size, buf, n);
+    size += n;
+    return {hal::HalStatus::Ok, n};
+  }
+  std::array<std::uint8_t, 8192> bytes{};
+  std::size_t size = 0;
+  bool refuse = false;
+};
+
+hal::Decoder g_decoder;  // static storage: the decoder holds two packets
+
+}  // namespace
+
+TEST_GROUP(Telemetry) {
+  CaptureLink link;
+  Telemetry tm;
+  void setup() override {
+    tm.init(&link);
+    g_decoder.configure(hal::telemetry_mask());
+  }
+  // Decodes everything written so far; returns the number of packets.
+  int decode_all(hal::Packet* last) {
+    int n = 0;
+    std::size_t off = 0;
+    for (int guard = 0; guard < 100; ++guard) {
+      const hal::FeedResult r = g_decoder.feed(link.bytes.data() + off, link.size - off);
+      off += r.consumed;
+      if (r.status != hal::DecodeStatus::Accepted) {
+        break;
+      }
+      ++n;
+      *last = g_decoder.packet();
+    }
+    return n;
+  }
+};
+
+TEST(Telemetry, AttitudePacketDecodesToWhatWasSent) {
+  hal::TmAttitude a;
+  a.time = {1134, 300000000000ULL};
+  a.mode = 1;
+  a.n_sv = 7;
+  a.raw_valid = 1;
+  a.raw_q = {1.0, 0.0, 0.0, 0.0};
+  a.raw_loss = 1e-6;
+  CHECK(tm.send(a) == Status::Ok);
+  hal::Packet p;
+  LONGS_EQUAL(1, decode_all(&p));
+  CHECK(p.apid == hal::Apid::TmAttitude);
+  UNSIGNED_LONGS_EQUAL(7, p.body.tm_attitude.n_sv);
+  DOUBLES_EQUAL(1e-6, p.body.tm_attitude.raw_loss, 0.0);
+  UNSIGNED_LONGS_EQUAL(1, tm.counters().packets_sent);
+}
+
+TEST(Telemetry, SequenceCountsRunPerApid) {
+  hal::TmCalibration c;
+  c.time = {1134, 1000000000ULL};
+  CHECK(tm.send(c) == Status::Ok);
+  c.time.tow_ns += 300000000000ULL;
+  CHECK(tm.send(c) == Status::Ok);
+  hal::Packet p;
+  LONGS_EQUAL(2, decode_all(&p));
+  UNSIGNED_LONGS_EQUAL(1, p.sequence_count);
+}
+
+TEST(Telemetry, EventsAreThrottledPerIdAndFrame) {
+  const hal::GpsTime t{1134, 0};
+  for (int i = 0; i < 10; ++i) {
+    CHECK(tm.event(t, hal::EventId::PacketRejected, hal::Severity::Warning, 1, i) == Status::Ok);
+  }
+  UNSIGNED_LONGS_EQUAL(gpsatt::telemetry::kMaxEventsPerIdPerFrame, tm.counters().events_sent);
+  UNSIGNED_LONGS_EQUAL(10 - gpsatt::telemetry::kMaxEventsPerIdPerFrame,
+                       tm.counters().events_suppressed);
+  tm.begin_frame();
+  CHECK(tm.event(t, hal::EventId::PacketRejected, hal::Severity::Warning) == Status::Ok);
+  UNSIGNED_LONGS_EQUAL(gpsatt::telemetry::kMaxEventsPerIdPerFrame + 1, tm.counters().events_sent);
+}
+
+TEST(Telemetry, RefusedWriteIsCountedNotFatal) {
+  link.refuse = true;
+  hal::TmHealth h;
+  CHECK(tm.send(h) == Status::Rejected);
+  UNSIGNED_LONGS_EQUAL(1, tm.counters().write_failures);
+  UNSIGNED_LONGS_EQUAL(0, tm.counters().packets_sent);
+}
+
+TEST(Telemetry, NoLinkIsCountedNotFatal) {
+  tm.init(nullptr);
+  hal::TmHealth h;
+  CHECK(tm.send(h) == Status::NotReady);
+  UNSIGNED_LONGS_EQUAL(1, tm.counters().write_failures);
+}
