@@ -263,6 +263,8 @@ std::string report_json(const Report& r) {
       << ", \"after\": " << num(t.los_error_p80_after) << "},\n"
       << "    \"attitude_error_p50_arcmin\": {\"before\": " << num(t.attitude_error_p50_before)
       << ", \"after\": " << num(t.attitude_error_p50_after) << "},\n"
+      << "    \"attitude_error_after_by_nsv_arcmin\": {\"3\": " << num(t.attitude_error_after_nsv3)
+      << ", \"4\": " << num(t.attitude_error_after_nsv4) << "},\n"
       << "    \"note\": " << quote(t.note) << "},\n";
   } else {
     o << "  \"thesis\": null,\n";

@@ -17,6 +17,7 @@ struct ThesisCase {
   Figure4 distortion_before, distortion_after;
   std::optional<double> los_error_p80_before, los_error_p80_after;            // read off the CDF plots
   std::optional<double> attitude_error_p50_before, attitude_error_p50_after;  // read off the CDF plots
+  std::optional<double> attitude_error_after_nsv3, attitude_error_after_nsv4;  // calibrated, mean by n_sv (plots)
   const char* note;  // string literals: no allocation behind the static table
 };
 
