@@ -16,10 +16,11 @@ add_library(gpsatt_sim STATIC
   measurement.cpp
   scenario.cpp
   simulator.cpp
-  truth_writer.cpp)
+  truth_writer.cpp
+  packet_writer.cpp)
 gpsatt_host_code(gpsatt_sim)
-target_link_libraries(gpsatt_sim PUBLIC Eigen3::Eigen PRIVATE PkgConfig::TOMLPP)
+target_link_libraries(gpsatt_sim PUBLIC Eigen3::Eigen gpsatt_hal PRIVATE PkgConfig::TOMLPP)
 
 add_executable(gpsatt-sim main.cpp)
 gpsatt_host_code(gpsatt-sim)
-target_link_libraries(gpsatt-sim PRIVATE gpsatt_sim)
+target_link_libraries(gpsatt-sim PRIVATE gpsatt_sim gpsatt_hal_host)

@@ -13,6 +13,8 @@
 #include <iostream>
 #include <string>
 
+#include "hal/host/host_link.hpp"
+#include "sim/packet_writer.hpp"
 #include "sim/scenario.hpp"
 #include "sim/simulator.hpp"
 #include "sim/truth_writer.hpp"
@@ -66,11 +68,18 @@ int main(int argc, char** argv) {
       throw std::runtime_error("cannot write " + out_dir + "/truth.csv");
     }
     TruthWriter tw(truth);
+    const std::string spec = link.empty() ? "file:" + out_dir + "/receiver.bin" : link;
+    gpsatt::hal::host::OpenResult opened = gpsatt::hal::host::open_link(spec, gpsatt::hal::host::Access::Write);
+    if (!opened.link) {
+      throw std::runtime_error(opened.error);
+    }
+    PacketWriter pw(*opened.link);
     const double total_h = sim.epochCount() * sc.step_s / 3600.0;
     double next_report_h = 1.0;
     for (int k = 0; k < sim.epochCount(); ++k) {
       const EpochTruth ep = sim.next();
       tw.write(ep, sim.attitude().quaternion());
+      pw.writeEpoch(sim, ep);
       const double done_h = (ep.t + sc.step_s) / 3600.0;
       if (done_h + 1e-9 >= next_report_h || k + 1 == sim.epochCount()) {
         std::fprintf(stderr, "gpsatt-sim: %.1f/%.1f h simulated\n", done_h, total_h);
@@ -81,6 +90,9 @@ int main(int argc, char** argv) {
     if (!truth) {
       throw std::runtime_error("write error on truth.csv");
     }
+    std::fprintf(stderr, "gpsatt-sim: %llu packets, %llu bytes to %s\n",
+                 static_cast<unsigned long long>(pw.packetsWritten()),
+                 static_cast<unsigned long long>(pw.bytesWritten()), spec.c_str());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gpsatt-sim: %s\n", e.what());
     return 1;

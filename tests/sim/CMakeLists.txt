@@ -12,6 +12,7 @@ gpsatt_add_test(sim SOURCES
   test_measurement.cpp
   test_scenario.cpp
   test_simulator.cpp
+  test_packet_writer.cpp
   LIBS gpsatt_sim HOST_ONLY)
 if(TARGET test_sim)
   target_compile_definitions(test_sim PRIVATE GPSATT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,133 @@
+#include "sim/packet_writer.hpp"
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "hal/codec.hpp"
+
+namespace gpsatt::sim {
+
+hal::GpsTime toHalTime(const GpsTime& t) {
+  hal::GpsTime h;
+  auto ns = static_cast<std::uint64_t>(std::llround(t.tow * 1e9));
+  int week = t.week;
+  if (ns >= hal::kNanosecondsPerWeek) {
+    ns -= hal::kNanosecondsPerWeek;
+    week += 1;
+  }
+  h.week = static_cast<std::uint16_t>(week);
+  h.tow_ns = ns;
+  return h;
+}
+
+template <typename P>
+void PacketWriter::send(const P& p, hal::Apid apid) {
+  std::uint8_t buf[hal::kMaxPacketBytes];
+  std::uint16_t& seq = seq_[hal::apid_index(apid)];
+  const hal::EncodeResult r = hal::encode(p, seq, buf, sizeof buf);
+  if (!r.ok()) {
+    throw std::runtime_error(std::string("cannot encode a ") + hal::apid_name(apid) + " packet: " +
+                             hal::hal_status_name(r.status));
+  }
+  seq = static_cast<std::uint16_t>((seq + 1) % 16384);
+  std::size_t done = 0;
+  for (int tries = 0; done < r.size && tries < 1000000; ++tries) {
+    const hal::IoResult w = link_.write(buf + done, r.size - done);
+    if (!w.ok()) {
+      throw std::runtime_error(std::string("link write failed: ") + hal::hal_status_name(w.status));
+    }
+    done += w.bytes;
+  }
+  if (done != r.size) {
+    throw std::runtime_error("link write made no progress");
+  }
+  bytes_ += r.size;
+  ++packets_;
+}
+
+void PacketWriter::writeEpoch(Simulator& sim, const EpochTruth& ep) {
+  const Scenario& sc = sim.scenario();
+  const hal::GpsTime now = toHalTime(ep.time);
+  if (ep.index == 0) {
+    hal::Telecommand tc;
+    tc.time = now;
+    tc.opcode = hal::Opcode::SetInertialEpoch;
+    tc.epoch = toHalTime(sim.epoch());
+    send(tc, hal::Apid::Telecommand);
+    tc.epoch = hal::GpsTime{};
+    tc.opcode = hal::Opcode::SetCalibrationMode;
+    tc.arg = static_cast<std::uint8_t>(sc.calibration_mode == "known" ? hal::CalibrationMode::Known
+                                                                      : hal::CalibrationMode::Unknown);
+    send(tc, hal::Apid::Telecommand);
+    tc.opcode = hal::Opcode::SetHiddenUnits;
+    tc.arg = static_cast<std::uint8_t>(sc.hidden_units);
+    send(tc, hal::Apid::Telecommand);
+  }
+  if (last_ephemeris_t_ < 0.0 ||
+      std::floor(ep.t / kEphemerisIntervalS + 1e-9) > std::floor(last_ephemeris_t_ / kEphemerisIntervalS + 1e-9)) {
+    last_ephemeris_t_ = ep.t;
+    for (const auto& s : sim.satellites()) {
+      const std::size_t slot = static_cast<std::size_t>(s.prn) % iode_.size();
+      const BroadcastEphemeris b = makeBroadcastEphemeris(s, sim.epoch(), ep.t, iode_[slot]++);
+      hal::Ephemeris e;
+      e.time = now;
+      e.prn = static_cast<std::uint8_t>(b.prn);
+      e.health = 0;
+      e.iode = static_cast<std::uint8_t>(b.iode);
+      e.toe_week = static_cast<std::uint16_t>(b.week);
+      e.toe_s = b.toe;
+      e.sqrt_a = b.sqrt_a;
+      e.e = b.e;
+      e.i0 = b.i0;
+      e.omega0 = b.omega0;
+      e.omega_dot = b.omega_dot;
+      e.omega = b.omega;
+      e.m0 = b.m0;
+      e.delta_n = b.delta_n;
+      e.idot = b.idot;
+      e.cuc = b.cuc;
+      e.cus = b.cus;
+      e.crc = b.crc;
+      e.crs = b.crs;
+      e.cic = b.cic;
+      e.cis = b.cis;
+      send(e, hal::Apid::Ephemeris);
+    }
+  }
+  {
+    hal::Navigation nav;
+    nav.time = now;
+    nav.valid = hal::kNavPositionValid | hal::kNavVelocityValid;
+    const Eigen::Vector3d r = ecefPosition(ep.user.r, ep.t);
+    const Eigen::Vector3d v = ecefVelocity(ep.user.r, ep.user.v, ep.t);
+    for (int i = 0; i < 3; ++i) {
+      nav.position_m[static_cast<std::size_t>(i)] = r(i);
+      nav.velocity_mps[static_cast<std::size_t>(i)] = v(i);
+    }
+    send(nav, hal::Apid::Navigation);
+  }
+  if (sc.calibration_mode == "known" && ep.calibration) {
+    hal::AttitudeReference ar;
+    ar.time = now;
+    const Eigen::Quaterniond q = sim.attitudeReference();
+    ar.q = {q.w(), q.x(), q.y(), q.z()};
+    send(ar, hal::Apid::AttitudeReference);
+  }
+  hal::Measurement m;
+  m.time = now;
+  m.n_channels = static_cast<std::uint8_t>(ep.channels.size());
+  for (std::size_t i = 0; i < ep.channels.size() && i < hal::kMaxChannels; ++i) {
+    hal::MeasurementChannel& c = m.channels[i];
+    c.prn = static_cast<std::uint8_t>(ep.channels[i].prn);
+    c.flags = hal::kChannelTracking | hal::kChannelAmbiguityResolved;
+    c.cycle_slips = 0;
+    c.cn0_dbhz = {kReceiverCn0DbHz, kReceiverCn0DbHz, kReceiverCn0DbHz, kReceiverCn0DbHz};
+    for (std::size_t b = 0; b < 3; ++b) {
+      c.sd_cycles[b] = ep.channels[i].sd.sd_cycles[b];
+    }
+  }
+  send(m, hal::Apid::Measurement);
+}
+
+}  // namespace gpsatt::sim

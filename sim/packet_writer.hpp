@@ -1,0 +1,48 @@
+// The receiver's (and the ground's) packet stream of a run, encoded with the
+// HAL encoder (hal/ICD.md):
+//   at the start  TELECOMMAND SET_INERTIAL_EPOCH (the scenario epoch),
+//                 SET_CALIBRATION_MODE and SET_HIDDEN_UNITS from [flight];
+//   at the start and every 2 h: EPHEMERIS for every GPS satellite, toe = now;
+//   every epoch   NAVIGATION, then (known mode, calibration window)
+//                 ATTITUDE_REFERENCE, then MEASUREMENT, which closes the epoch.
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "hal/link.hpp"
+#include "hal/packets.hpp"
+#include "sim/simulator.hpp"
+
+namespace gpsatt::sim {
+
+constexpr double kEphemerisIntervalS = 7200.0;  // a new set for every satellite every 2 h
+constexpr double kReceiverCn0DbHz = 45.0;       // reported on every antenna (docs/method.md section 8)
+
+// Simulation time -> the packets' week and nanoseconds of week.
+hal::GpsTime toHalTime(const GpsTime& t);
+
+class PacketWriter {
+ public:
+  explicit PacketWriter(hal::Link& link) : link_(link) {}
+
+  // Writes everything due at this epoch (call for every epoch in order,
+  // after sim.next()). Throws std::runtime_error on an encode or link error.
+  void writeEpoch(Simulator& sim, const EpochTruth& ep);
+
+  std::uint64_t bytesWritten() const { return bytes_; }
+  std::uint64_t packetsWritten() const { return packets_; }
+
+ private:
+  template <typename P>
+  void send(const P& p, hal::Apid apid);
+
+  hal::Link& link_;
+  std::array<std::uint16_t, 16> seq_{};
+  std::array<int, 64> iode_{};
+  double last_ephemeris_t_ = -1.0;
+  std::uint64_t bytes_ = 0;
+  std::uint64_t packets_ = 0;
+};
+
+}  // namespace gpsatt::sim
