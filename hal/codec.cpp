@@ -13,12 +13,19 @@ using detail::Writer;
 
 constexpr std::uint16_t kSequenceMask = 0x3FFF;
 
-// Writes the two headers for a packet of `user` bytes of user data; the
-// caller writes the user data and calls finish().
-bool begin(Apid apid, const GpsTime& t, std::uint16_t seq, std::size_t user, std::uint8_t* out,
-           std::size_t cap, Writer* w, std::size_t* total) {
-  *total = kHeaderBytes + user + kCrcBytes;
-  if (out == nullptr || cap < *total) {
+// Writes the two headers for a packet of `user` bytes of user data into
+// the buffer w was made with (out, cap); the caller writes the user data and
+// calls finish(). f->total is the packet length. Six arguments at most: none
+// passed on the stack (a stack-passed argument makes a dynamic frame at -O0).
+struct Frame {
+  std::uint8_t* out;
+  std::size_t cap;
+  std::size_t total;
+};
+
+bool begin(Apid apid, const GpsTime& t, std::uint16_t seq, std::size_t user, Frame* f, Writer* w) {
+  f->total = kHeaderBytes + user + kCrcBytes;
+  if (f->out == nullptr || f->cap < f->total) {
     return false;
   }
   const std::size_t idx = detail::find_apid(static_cast<std::uint16_t>(apid));
@@ -26,11 +33,11 @@ bool begin(Apid apid, const GpsTime& t, std::uint16_t seq, std::size_t user, std
   const auto word0 = static_cast<std::uint16_t>((tc ? 0x1000U : 0U) | 0x0800U |
                                                 (static_cast<std::uint16_t>(apid) & 0x07FFU));
   const auto word1 = static_cast<std::uint16_t>(0xC000U | (seq & kSequenceMask));
-  w->p = out;
+  w->p = f->out;
   w->pos = 0;
   w->u16(word0);
   w->u16(word1);
-  w->u16(static_cast<std::uint16_t>(*total - kPrimaryHeaderBytes - 1U));
+  w->u16(static_cast<std::uint16_t>(f->total - kPrimaryHeaderBytes - 1U));
   w->u16(t.week);
   w->u64(t.tow_ns);
   return true;
@@ -64,9 +71,8 @@ EncodeResult encode(const Measurement& p, std::uint16_t seq, std::uint8_t* out, 
     return kInvalid;
   }
   Writer w{};
-  std::size_t total = 0;
-  if (!begin(Apid::Measurement, p.time, seq, detail::kMeasurementFixed + p.n_channels * kMeasurementChannelBytes,
-             out, cap, &w, &total)) {
+  Frame f{out, cap, 0};
+  if (!begin(Apid::Measurement, p.time, seq, detail::kMeasurementFixed + p.n_channels * kMeasurementChannelBytes, &f, &w)) {
     return kTooSmall;
   }
   w.u8(p.n_channels);
@@ -80,7 +86,7 @@ EncodeResult encode(const Measurement& p, std::uint16_t seq, std::uint8_t* out, 
     put_all(&w, c.cn0_dbhz);
     put_all(&w, c.sd_cycles);
   }
-  return finish(&w, total);
+  return finish(&w, f.total);
 }
 
 EncodeResult encode(const Navigation& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
@@ -88,14 +94,14 @@ EncodeResult encode(const Navigation& p, std::uint16_t seq, std::uint8_t* out, s
     return kInvalid;
   }
   Writer w{};
-  std::size_t total = 0;
-  if (!begin(Apid::Navigation, p.time, seq, 49, out, cap, &w, &total)) {
+  Frame f{out, cap, 0};
+  if (!begin(Apid::Navigation, p.time, seq, 49, &f, &w)) {
     return kTooSmall;
   }
   w.u8(p.valid);
   put_all(&w, p.position_m);
   put_all(&w, p.velocity_mps);
-  return finish(&w, total);
+  return finish(&w, f.total);
 }
 
 EncodeResult encode(const Ephemeris& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
@@ -103,8 +109,8 @@ EncodeResult encode(const Ephemeris& p, std::uint16_t seq, std::uint8_t* out, st
     return kInvalid;
   }
   Writer w{};
-  std::size_t total = 0;
-  if (!begin(Apid::Ephemeris, p.time, seq, 133, out, cap, &w, &total)) {
+  Frame f{out, cap, 0};
+  if (!begin(Apid::Ephemeris, p.time, seq, 133, &f, &w)) {
     return kTooSmall;
   }
   w.u8(p.prn);
@@ -127,7 +133,7 @@ EncodeResult encode(const Ephemeris& p, std::uint16_t seq, std::uint8_t* out, st
   w.f64(p.crs);
   w.f64(p.cic);
   w.f64(p.cis);
-  return finish(&w, total);
+  return finish(&w, f.total);
 }
 
 EncodeResult encode(const AttitudeReference& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
@@ -135,12 +141,12 @@ EncodeResult encode(const AttitudeReference& p, std::uint16_t seq, std::uint8_t*
     return kInvalid;
   }
   Writer w{};
-  std::size_t total = 0;
-  if (!begin(Apid::AttitudeReference, p.time, seq, 32, out, cap, &w, &total)) {
+  Frame f{out, cap, 0};
+  if (!begin(Apid::AttitudeReference, p.time, seq, 32, &f, &w)) {
     return kTooSmall;
   }
   put_all(&w, p.q);
-  return finish(&w, total);
+  return finish(&w, f.total);
 }
 
 EncodeResult encode(const Telecommand& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
@@ -148,15 +154,15 @@ EncodeResult encode(const Telecommand& p, std::uint16_t seq, std::uint8_t* out, 
     return kInvalid;
   }
   Writer w{};
-  std::size_t total = 0;
-  if (!begin(Apid::Telecommand, p.time, seq, 12, out, cap, &w, &total)) {
+  Frame f{out, cap, 0};
+  if (!begin(Apid::Telecommand, p.time, seq, 12, &f, &w)) {
     return kTooSmall;
   }
   w.u8(static_cast<std::uint8_t>(p.opcode));
   w.u8(p.arg);
   w.u16(p.epoch.week);
   w.u64(p.epoch.tow_ns);
-  return finish(&w, total);
+  return finish(&w, f.total);
 }
 
 EncodeResult encode(const TmAttitude& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
@@ -164,8 +170,8 @@ EncodeResult encode(const TmAttitude& p, std::uint16_t seq, std::uint8_t* out, s
     return kInvalid;
   }
   Writer w{};
-  std::size_t total = 0;
-  if (!begin(Apid::TmAttitude, p.time, seq, 84, out, cap, &w, &total)) {
+  Frame f{out, cap, 0};
+  if (!begin(Apid::TmAttitude, p.time, seq, 84, &f, &w)) {
     return kTooSmall;
   }
   w.u8(p.mode);
@@ -176,7 +182,7 @@ EncodeResult encode(const TmAttitude& p, std::uint16_t seq, std::uint8_t* out, s
   w.u8(p.cal_valid);
   put_all(&w, p.cal_q);
   w.f64(p.cal_loss);
-  return finish(&w, total);
+  return finish(&w, f.total);
 }
 
 EncodeResult encode(const TmLos& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
@@ -184,9 +190,8 @@ EncodeResult encode(const TmLos& p, std::uint16_t seq, std::uint8_t* out, std::s
     return kInvalid;
   }
   Writer w{};
-  std::size_t total = 0;
-  if (!begin(Apid::TmLos, p.time, seq, detail::kLosFixed + p.n_channels * kLosChannelBytes, out, cap, &w,
-             &total)) {
+  Frame f{out, cap, 0};
+  if (!begin(Apid::TmLos, p.time, seq, detail::kLosFixed + p.n_channels * kLosChannelBytes, &f, &w)) {
     return kTooSmall;
   }
   w.u8(p.n_channels);
@@ -197,7 +202,7 @@ EncodeResult encode(const TmLos& p, std::uint16_t seq, std::uint8_t* out, std::s
     w.u8(c.cal_valid);
     put_all(&w, c.cal);
   }
-  return finish(&w, total);
+  return finish(&w, f.total);
 }
 
 EncodeResult encode(const TmCalibration& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
@@ -205,8 +210,8 @@ EncodeResult encode(const TmCalibration& p, std::uint16_t seq, std::uint8_t* out
     return kInvalid;
   }
   Writer w{};
-  std::size_t total = 0;
-  if (!begin(Apid::TmCalibration, p.time, seq, 24, out, cap, &w, &total)) {
+  Frame f{out, cap, 0};
+  if (!begin(Apid::TmCalibration, p.time, seq, 24, &f, &w)) {
     return kTooSmall;
   }
   w.u8(p.mode);
@@ -216,7 +221,7 @@ EncodeResult encode(const TmCalibration& p, std::uint16_t seq, std::uint8_t* out
   w.u16(p.lm_iteration);
   w.f64(p.loss);
   w.f64(p.mu);
-  return finish(&w, total);
+  return finish(&w, f.total);
 }
 
 EncodeResult encode(const TmEvent& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
@@ -224,15 +229,15 @@ EncodeResult encode(const TmEvent& p, std::uint16_t seq, std::uint8_t* out, std:
     return kInvalid;
   }
   Writer w{};
-  std::size_t total = 0;
-  if (!begin(Apid::TmEvent, p.time, seq, 36, out, cap, &w, &total)) {
+  Frame f{out, cap, 0};
+  if (!begin(Apid::TmEvent, p.time, seq, 36, &f, &w)) {
     return kTooSmall;
   }
   w.u16(p.id);
   w.u8(p.severity);
   w.u8(p.n_args);
   put_all(&w, p.args);
-  return finish(&w, total);
+  return finish(&w, f.total);
 }
 
 EncodeResult encode(const TmHealth& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
@@ -240,14 +245,14 @@ EncodeResult encode(const TmHealth& p, std::uint16_t seq, std::uint8_t* out, std
     return kInvalid;
   }
   Writer w{};
-  std::size_t total = 0;
-  if (!begin(Apid::TmHealth, p.time, seq, 64, out, cap, &w, &total)) {
+  Frame f{out, cap, 0};
+  if (!begin(Apid::TmHealth, p.time, seq, 64, &f, &w)) {
     return kTooSmall;
   }
   for (std::size_t i = 0; i < kHealthCounters; ++i) {
     w.u32(p.counters[i]);
   }
-  return finish(&w, total);
+  return finish(&w, f.total);
 }
 
 EncodeResult encode(const Packet& p, std::uint8_t* out, std::size_t cap) {

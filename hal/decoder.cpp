@@ -90,6 +90,9 @@ void get_all(Reader* r, std::array<double, N>* v) {
 
 template <std::size_t N>
 bool is_unit(const std::array<double, N>& v) {
+  if (!all_within(v, 2.0)) {
+    return false;  // not unit, and squaring it could overflow
+  }
   double s = 0.0;
   for (std::size_t i = 0; i < N; ++i) {
     s += v[i] * v[i];
@@ -684,6 +687,24 @@ FeedResult Decoder::feed(const std::uint8_t* data, std::size_t n) {
     used += k;
   }
   return FeedResult{used, DecodeStatus::NeedMore};
+}
+
+FeedResult Decoder::flush() {
+  for (std::size_t pass = 0; pass < kMaxPacketBytes + 2U; ++pass) {  // a drop a pass: bounded by the buffer
+    const FeedResult r = feed(nullptr, 0);
+    if (r.status == DecodeStatus::Accepted || len_ == 0) {
+      return r;
+    }
+    // What is left can never complete: a truncated packet, or a fake header
+    // whose length runs past the end. Drop a byte and look again behind it.
+    if (!hunting_) {
+      count(DecodeStatus::BadLength);
+    }
+    hunting_ = true;
+    bump(&bytes_discarded_);
+    drop_front(1);
+  }
+  return FeedResult{0, DecodeStatus::NeedMore};
 }
 
 }  // namespace gpsatt::hal

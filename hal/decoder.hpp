@@ -78,6 +78,12 @@ class Decoder {
   // data may be null when n == 0 (then only already-buffered bytes are examined).
   FeedResult feed(const std::uint8_t* data, std::size_t n);
 
+  // At the end of a stream: examines what is still buffered, dropping the
+  // bytes of a candidate that can never complete (counted as BadLength
+  // unless hunting) so that a packet behind it is still found. Call until it
+  // returns NeedMore; handle packet() after each Accepted.
+  FeedResult flush();
+
   // The last accepted packet; valid after feed() returned Accepted until the next feed().
   const Packet& packet() const { return packet_; }
 
