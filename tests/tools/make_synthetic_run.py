@@ -14,8 +14,9 @@ Fields (--field):
           calibrated 5' about x; no noise. Known answers.
   smooth  a smooth distortion field over the field of view plus noise
           (raw), a third of it (calibrated): pictures and numpy cross-checks.
+  noise   the noise of "smooth" alone (the multipath-free twin).
 
-Usage: make_synthetic_run.py OUT_DIR [--field rigid|smooth] [--no-cal]
+Usage: make_synthetic_run.py OUT_DIR [--field rigid|smooth|noise] [--no-cal]
        [--name NAME] [--seed N]
 """
 import argparse
@@ -117,7 +118,7 @@ def stats(v):
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("out")
-    ap.add_argument("--field", choices=["rigid", "smooth"], default="smooth")
+    ap.add_argument("--field", choices=["rigid", "smooth", "noise"], default="smooth")
     ap.add_argument("--no-cal", action="store_true", help="no calibrated solution anywhere")
     ap.add_argument("--name", default="thesis-known")
     ap.add_argument("--seed", type=int, default=3)
@@ -183,8 +184,9 @@ def main():
                 ur = rot(raw_rigid) @ u
                 uc = rot(cal_rigid) @ u
             else:
-                ur = rot(field(u, 1.0) + rng.normal(scale=1.5 * ARCMIN, size=3)) @ u
-                uc = rot(field(u, 0.3) + rng.normal(scale=1.5 * ARCMIN, size=3)) @ u
+                amp = 0.0 if a.field == "noise" else 1.0
+                ur = rot(field(u, amp) + rng.normal(scale=1.5 * ARCMIN, size=3)) @ u
+                uc = rot(field(u, 0.3 * amp) + rng.normal(scale=1.5 * ARCMIN, size=3)) @ u
             ur /= np.linalg.norm(ur)
             uc /= np.linalg.norm(uc)
             raws.append(ur)
@@ -233,7 +235,7 @@ def main():
         write("calibration.csv", "t_s,mode,state,window_epochs,outer_iteration,lm_iteration,loss,mu", calib)
     with open(os.path.join(a.out, "scenario.toml"), "w") as f:
         f.write('[scenario]\nname = "%s"\nseed = %d\n\n[multipath]\nenabled = %s\n\n[noise]\nenabled = %s\n\n'
-                '[flight]\ncalibration_mode = "known"\n' % (a.name, a.seed, "false" if rigid else "true",
+                '[flight]\ncalibration_mode = "known"\n' % (a.name, a.seed, "false" if a.field != "smooth" else "true",
                                                           "false" if rigid else "true"))
 
     mis_b, dis_b, err_b = figures(cmp_true, cmp_raw)
