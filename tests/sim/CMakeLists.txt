@@ -17,3 +17,10 @@ gpsatt_add_test(sim SOURCES
 if(TARGET test_sim)
   target_compile_definitions(test_sim PRIVATE GPSATT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# The command end to end (exit status, error line, outputs, replay).
+if(TARGET gpsatt-sim)
+  add_test(NAME sim_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.sh $<TARGET_FILE:gpsatt-sim>
+                                ${CMAKE_CURRENT_BINARY_DIR}/cli)
+  set_tests_properties(sim_cli PROPERTIES LABELS "unit;host")
+endif()
