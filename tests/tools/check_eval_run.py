@@ -34,7 +34,10 @@ def near(a, b, tol, what):
 
 
 def run(cmd):
-    return subprocess.run(cmd, capture_output=True, text=True)
+    try:
+        return subprocess.run(cmd, capture_output=True, text=True)
+    except OSError as e:  # a program not built: a failed check, not a traceback
+        return subprocess.CompletedProcess(cmd, 127, "", "cannot run %s: %s" % (cmd[0], e))
 
 
 def gen(d, *args):
@@ -46,6 +49,9 @@ def gen(d, *args):
 def evaluate(ev, d):
     r = run([ev, "--run", d])
     check(r.returncode == 0, "gpsatt-eval %s exit %d: %s" % (d, r.returncode, r.stderr))
+    if r.returncode != 0:
+        print("%d check(s) failed" % len(FAILS), file=sys.stderr)
+        sys.exit(1)
     with open(os.path.join(d, "report.json")) as f:
         return json.load(f)
 
