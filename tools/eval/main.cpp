@@ -1,5 +1,6 @@
 // gpsatt-eval --run DIR: the evaluation of one run (docs/evaluation.md).
 // Writes DIR/report.json, DIR/report.md, DIR/eval_los.csv, DIR/eval_epochs.csv.
+// Prints a short table of totals beside the thesis's on standard output.
 // Bad input: one line FILE:LINE: message on standard error, exit 2.
 #include <cstdio>
 #include <exception>
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
     write_file(dir + "/report.md", gpsatt::eval::report_markdown(report));
     write_file(dir + "/eval_los.csv", gpsatt::eval::los_samples_csv(report));
     write_file(dir + "/eval_epochs.csv", gpsatt::eval::epoch_samples_csv(report));
+    std::fputs(gpsatt::eval::summary_table(report).c_str(), stdout);
     std::fprintf(stderr, "gpsatt-eval: %s: %zu evaluation epochs, %zu calibrated; wrote %s/report.json\n",
                  report.scenario.name.c_str(), report.evaluation_epochs, report.calibrated_epochs, dir.c_str());
     return 0;

@@ -419,6 +419,29 @@ std::string report_markdown(const Report& r) {
   return o.str();
 }
 
+std::string summary_table(const Report& r) {
+  std::ostringstream o;
+  const ThesisCase* t = r.thesis;
+  const std::string none = r.calibrated ? "-" : "no cal.";
+  o << r.scenario.name << ": " << r.evaluation_epochs << " evaluation epochs, " << r.calibrated_epochs
+    << " calibrated" << (t ? std::string(", thesis case ") + t->key : std::string(", no thesis case")) << "\n";
+  o << "| arc-minutes | thesis before | thesis after | before | after |\n| --- | ---: | ---: | ---: | ---: |\n";
+  auto row = [&](const char* what, const std::optional<double>& tb, const std::optional<double>& ta,
+                 const std::optional<double>& b, const std::optional<double>& a) {
+    o << "| " << what << " | " << f3(tb) << " | " << f3(ta) << " | " << f3(b) << " | "
+      << (r.calibrated ? f3(a) : none) << " |\n";
+  };
+  row("mean misalignment, total", t ? t->misalignment_before[3] : std::nullopt,
+      t ? t->misalignment_after[3] : std::nullopt, comp(r.before.misalignment, 3), comp(r.after.misalignment, 3));
+  row("mean distortion, total", t ? t->distortion_before[3] : std::nullopt,
+      t ? t->distortion_after[3] : std::nullopt, comp(r.before.distortion, 3), comp(r.after.distortion, 3));
+  row("LOS error p80", t ? t->los_error_p80_before : std::nullopt, t ? t->los_error_p80_after : std::nullopt,
+      p80(r.before.los_error), p80(r.after.los_error));
+  row("attitude error p50", t ? t->attitude_error_p50_before : std::nullopt,
+      t ? t->attitude_error_p50_after : std::nullopt, p50(r.before.attitude_error), p50(r.after.attitude_error));
+  return o.str();
+}
+
 std::string los_samples_csv(const Report& r) {
   std::ostringstream o;
   o << "t_s,prn,compared,true_x,true_y,true_z,raw_x,raw_y,raw_z,cal_valid,cal_x,cal_y,cal_z,err_raw_arcmin,"

@@ -70,6 +70,8 @@ Report evaluate(const Run& run);
 
 std::string report_json(const Report& r);
 std::string report_markdown(const Report& r);
+// A short table for standard output (totals beside the thesis's).
+std::string summary_table(const Report& r);
 std::string los_samples_csv(const Report& r);    // DIR/eval_los.csv
 std::string epoch_samples_csv(const Report& r);  // DIR/eval_epochs.csv
 
