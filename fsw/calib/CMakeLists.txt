@@ -1,1 +1,1 @@
-target_sources(gpsatt_fsw PRIVATE mlp.cpp mlp_fit.cpp)
+target_sources(gpsatt_fsw PRIVATE mlp.cpp mlp_fit.cpp calibrator.cpp)

@@ -87,6 +87,11 @@ struct LmSettings {
   std::size_t max_validation_fails = 6;   // trainlm's max_fail
 };
 
+// All zero: the state of a solver before start(). Big objects whose every
+// byte starts at zero go to .bss; a single non-zero default would put the
+// whole object (the 164 KiB matrix included) in .data, i.e. in flash too.
+constexpr LmSettings kZeroLmSettings{DampingRule::Trainlm, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0, 0};
+
 // True when every field is in its documented range.
 constexpr bool lm_settings_valid(const LmSettings& s) {
   return s.mu_initial > 0.0 && s.mu_min > 0.0 && s.mu_min <= s.mu_initial &&
@@ -199,7 +204,9 @@ class LevenbergMarquardt {
   std::size_t validation_fails() const { return validation_fails_; }
   double mu() const { return mu_; }
   double gradient_norm() const { return gradient_norm_; }  // of the mse, last pass
-  double training_mse() const { return sse_ / static_cast<double>(train_residuals_); }
+  double training_mse() const {
+    return train_residuals_ == 0 ? 0.0 : sse_ / static_cast<double>(train_residuals_);
+  }
   double validation_mse() const {
     return valid_residuals_ == 0 ? 0.0 : validation_sse_ / static_cast<double>(valid_residuals_);
   }
@@ -437,16 +444,17 @@ class LevenbergMarquardt {
     return Status::Ok;
   }
 
+  // Every member starts at zero (see kZeroLmSettings); start() sets them.
   const Model* model_ = nullptr;
-  LmSettings settings_{};
+  LmSettings settings_ = kZeroLmSettings;
   LmState state_ = LmState::Idle;
   std::size_t n_ = 0;
   std::size_t samples_ = 0;
-  std::size_t train_residuals_ = 1;
+  std::size_t train_residuals_ = 0;
   std::size_t valid_residuals_ = 0;
   double mu_ = 0.0;
   double next_mu_ = 0.0;
-  double nu_ = 2.0;
+  double nu_ = 0.0;
   double sse_ = 0.0;
   double validation_sse_ = 0.0;
   double best_sse_ = 0.0;

@@ -60,7 +60,7 @@ class MlpFit {
   }
 
  private:
-  std::size_t hidden_ = 1;
+  std::size_t hidden_ = 0;
   const Vec2* inputs_ = nullptr;
   const Vec2* targets_ = nullptr;
   std::size_t count_ = 0;

@@ -3,4 +3,5 @@ gpsatt_add_test(calib SOURCES
   test_mlp.cpp
   test_packed_cholesky.cpp
   test_levenberg_marquardt.cpp
-  test_mlp_training.cpp)
+  test_mlp_training.cpp
+  test_calibrator.cpp)

@@ -1,0 +1,345 @@
+#include "fsw/calib/calibrator.hpp"
+
+#include "fsw/core/assert.hpp"
+#include "fsw/los/los.hpp"
+
+#include <cmath>
+
+namespace gpsatt::calib {
+
+namespace {
+
+bool finite_vec(const Vec3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
+
+bool all_finite(const double* p, std::size_t n) {
+  for (std::size_t i = 0; i < n && i < cap::kMaxMlpParameters; ++i) {
+    if (!std::isfinite(p[i])) {
+      return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+Status validate_calibrator_params(const CalibratorParams& p) {
+  if (p.hidden_units < 1 || p.hidden_units > cap::kMaxHiddenUnits || p.validation_stride == 1 ||
+      p.validation_stride > cap::kWindowEntries || !lm_settings_valid(p.lm)) {
+    return Status::InvalidArgument;
+  }
+  return Status::Ok;
+}
+
+const char* candidate_rejection_name(CandidateRejection r) {
+  switch (r) {
+    case CandidateRejection::None:
+      return "none";
+    case CandidateRejection::NoSamples:
+      return "no-samples";
+    case CandidateRejection::SolverFailed:
+      return "solver-failed";
+    case CandidateRejection::NotFinite:
+      return "not-finite";
+    case CandidateRejection::NoImprovement:
+      return "no-improvement";
+    case CandidateRejection::SourceChanged:
+      return "source-changed";
+    case CandidateRejection::Aborted:
+      return "aborted";
+  }
+  return "unknown";
+}
+
+// ---- WindowFit --------------------------------------------------------------
+
+Status WindowFit::pair(std::size_t i, Vec2* input, Vec2* target) const {
+  if (source_ == nullptr || attitudes_ == nullptr || i >= count_) {
+    return Status::InvalidArgument;
+  }
+  WindowSample s;
+  if (source_->sample(index_[i], &s) != Status::Ok || s.epoch >= cap::kWindowEpochs) {
+    return Status::Rejected;
+  }
+  const double* q = attitudes_->data() + 4 * s.epoch;
+  const Vec3 body = Quat(q[0], q[1], q[2], q[3]) * s.reference;  // A_epoch s
+  if (los::to_stereographic(s.measured, input) != Status::Ok ||
+      los::to_stereographic(body, target) != Status::Ok) {
+    return Status::Rejected;
+  }
+  return Status::Ok;
+}
+
+Status WindowFit::residuals(std::size_t i, const double* params, double* r) const {
+  Vec2 in;
+  Vec2 target;
+  if (pair(i, &in, &target) != Status::Ok) {
+    return Status::NotFinite;
+  }
+  const Vec2 out = Mlp::evaluate(hidden_, params, in);
+  r[0] = out.x() - target.x();
+  r[1] = out.y() - target.y();
+  return Status::Ok;
+}
+
+Status WindowFit::residuals_and_jacobian(std::size_t i, const double* params, double* r,
+                                         double* rows, std::size_t stride) const {
+  Vec2 in;
+  Vec2 target;
+  if (pair(i, &in, &target) != Status::Ok) {
+    return Status::NotFinite;
+  }
+  const Vec2 out = Mlp::evaluate_with_jacobian(hidden_, params, in, rows, rows + stride);
+  r[0] = out.x() - target.x();
+  r[1] = out.y() - target.y();
+  return Status::Ok;
+}
+
+// ---- Calibrator ---------------------------------------------------------------
+
+Status Calibrator::configure(const CalibratorParams& params) {
+  if (validate_calibrator_params(params) != Status::Ok) {
+    return Status::InvalidArgument;
+  }
+  params_ = params;
+  // Both cannot fail: the hidden count was just validated.
+  (void)active_.configure(params.hidden_units);
+  (void)candidate_.configure(params.hidden_units);
+  has_active_ = false;
+  training_ = false;
+  clear_epoch_attitudes();
+  fit_.source_ = nullptr;  // field by field: a WindowFit temporary would be 7 KiB of stack
+  fit_.count_ = 0;
+  report_ = CalibratorReport{};
+  configured_ = true;
+  return Status::Ok;
+}
+
+Status Calibrator::set_lm_settings(const LmSettings& lm) {
+  if (!configured_ || training_) {
+    return Status::NotReady;
+  }
+  if (!lm_settings_valid(lm)) {
+    return Status::InvalidArgument;
+  }
+  params_.lm = lm;
+  return Status::Ok;
+}
+
+Status Calibrator::set_epoch_attitude(std::size_t epoch, const Quat& attitude) {
+  if (epoch >= cap::kWindowEpochs || !std::isfinite(attitude.w()) || !std::isfinite(attitude.x()) ||
+      !std::isfinite(attitude.y()) || !std::isfinite(attitude.z()) ||
+      std::fabs(attitude.norm() - 1.0) > 1e-6) {
+    return Status::InvalidArgument;
+  }
+  const Quat unit = attitude.normalized();
+  attitudes_[4 * epoch] = unit.w();
+  attitudes_[4 * epoch + 1] = unit.x();
+  attitudes_[4 * epoch + 2] = unit.y();
+  attitudes_[4 * epoch + 3] = unit.z();
+  attitude_set_[epoch] = true;
+  return Status::Ok;
+}
+
+void Calibrator::clear_epoch_attitudes() {
+  for (bool& set : attitude_set_) {
+    set = false;
+  }
+}
+
+bool Calibrator::has_epoch_attitude(std::size_t epoch) const {
+  return epoch < cap::kWindowEpochs && attitude_set_[epoch];
+}
+
+Vec3 Calibrator::rotate(std::size_t epoch, const Vec3& s) const {
+  const double* q = attitudes_.data() + 4 * epoch;
+  return Quat(q[0], q[1], q[2], q[3]) * s;
+}
+
+Status Calibrator::build_index(const WindowSource* source) {
+  fit_.source_ = source;
+  fit_.attitudes_ = &attitudes_;
+  fit_.hidden_ = params_.hidden_units;
+  fit_.stride_ = params_.validation_stride;
+  fit_.count_ = 0;
+  const std::size_t n = source->size();
+  std::size_t skipped = 0;
+  for (std::size_t i = 0; i < n && i < cap::kWindowEntries; ++i) {
+    WindowSample s;
+    Vec2 xy;
+    const bool usable = source->sample(i, &s) == Status::Ok && s.epoch < cap::kWindowEpochs &&
+                        attitude_set_[s.epoch] && finite_vec(s.measured) &&
+                        finite_vec(s.reference) &&
+                        los::to_stereographic(s.measured, &xy) == Status::Ok &&
+                        los::to_stereographic(rotate(s.epoch, s.reference), &xy) == Status::Ok;
+    if (!usable) {
+      ++skipped;
+      continue;
+    }
+    fit_.index_[fit_.count_] = static_cast<std::uint16_t>(i);
+    ++fit_.count_;
+  }
+  report_.samples_used = fit_.count_;
+  report_.samples_skipped = skipped + (n > cap::kWindowEntries ? n - cap::kWindowEntries : 0);
+  std::size_t validation = 0;
+  for (std::size_t i = 0; i < fit_.count_ && i < cap::kWindowEntries; ++i) {
+    if (fit_.is_validation(i)) {
+      ++validation;
+    }
+  }
+  report_.validation_samples = validation;
+  // At least one training and (with a stride) one validation sample.
+  const bool enough = fit_.count_ > validation && (params_.validation_stride == 0 || validation > 0);
+  return enough ? Status::Ok : Status::Rejected;
+}
+
+Status Calibrator::begin_training(const WindowSource* source, bool warm_start) {
+  if (!configured_) {
+    return Status::NotReady;
+  }
+  if (source == nullptr) {
+    return Status::InvalidArgument;
+  }
+  training_ = false;
+  ++report_.trainings_started;
+  report_.iterations = 0;
+  report_.trials = 0;
+  report_.solver_state = LmState::Idle;
+  source_size_ = source->size();
+  if (build_index(source) != Status::Ok) {
+    (void)reject(CandidateRejection::NoSamples);  // the report carries it
+    return Status::Rejected;
+  }
+  if (warm_start && has_active_) {
+    candidate_ = active_;
+  } else {
+    (void)candidate_.configure(params_.hidden_units);  // validated in configure()
+    candidate_.initialize_nguyen_widrow(params_.seed);
+  }
+  report_.identity_validation_mse = network_validation_mse(nullptr);
+  if (solver_.start(&fit_, candidate_.parameters(), params_.lm) != Status::Ok) {
+    report_.solver_state = solver_.state();
+    (void)reject(CandidateRejection::SolverFailed);  // the report carries it
+    return Status::Rejected;
+  }
+  report_.solver_state = solver_.state();
+  report_.training_mse = solver_.training_mse();
+  report_.validation_mse = solver_.validation_mse();
+  training_ = true;
+  return Status::Ok;
+}
+
+TrainingProgress Calibrator::train(std::size_t budget) {
+  if (!training_) {
+    return TrainingProgress::Idle;
+  }
+  if (fit_.source_->size() != source_size_) {
+    return reject(CandidateRejection::SourceChanged);
+  }
+  const LmState state = solver_.step(budget);
+  report_.solver_state = state;
+  report_.iterations = solver_.iterations();
+  report_.trials = solver_.trials();
+  report_.training_mse = solver_.training_mse();
+  report_.validation_mse = solver_.validation_mse();
+  if (state == LmState::Running) {
+    return TrainingProgress::Running;
+  }
+  return finish_training();
+}
+
+TrainingProgress Calibrator::finish_training() {
+  if (solver_.state() == LmState::NotFinite) {
+    return reject(CandidateRejection::SolverFailed);
+  }
+  const std::size_t n = solver_.parameter_count();
+  if (!all_finite(solver_.parameters(), n) ||
+      candidate_.set_parameters(solver_.parameters(), n) != Status::Ok) {
+    return reject(CandidateRejection::NotFinite);
+  }
+  // The measure of the candidate: validation mse, or the training mse
+  // when nothing is held out.
+  const double candidate_mse =
+      solver_.has_validation() ? solver_.validation_mse() : solver_.training_mse();
+  const double identity_mse = report_.identity_validation_mse;
+  if (!std::isfinite(candidate_mse) || !(identity_mse >= 0.0)) {
+    return reject(CandidateRejection::NotFinite);
+  }
+  bool better = candidate_mse < identity_mse;
+  if (better && has_active_) {
+    // An active network that cannot be evaluated on this window is no bar.
+    const double active_mse = network_validation_mse(&active_);
+    better = active_mse < 0.0 || candidate_mse < active_mse;
+  }
+  if (!better) {
+    return reject(CandidateRejection::NoImprovement);
+  }
+  active_ = candidate_;
+  has_active_ = true;
+  training_ = false;
+  report_.active = true;
+  report_.active_validation_mse = candidate_mse;
+  report_.last_rejection = CandidateRejection::None;
+  ++report_.candidates_accepted;
+  return TrainingProgress::Accepted;
+}
+
+TrainingProgress Calibrator::reject(CandidateRejection why) {
+  training_ = false;
+  report_.last_rejection = why;
+  ++report_.candidates_rejected;
+  return TrainingProgress::Rejected;
+}
+
+void Calibrator::abort_training() {
+  if (training_) {
+    (void)reject(CandidateRejection::Aborted);  // the report carries it
+  }
+}
+
+// Mean squared residual over the validation samples (the training ones
+// when nothing is held out) of a network, or of the identity when `net` is
+// null; -1 when a sample cannot be evaluated.
+double Calibrator::network_validation_mse(const Mlp* net) const {
+  const bool use_validation = report_.validation_samples > 0;
+  double sse = 0.0;
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < fit_.count_ && i < cap::kWindowEntries; ++i) {
+    if (fit_.is_validation(i) != use_validation) {
+      continue;
+    }
+    Vec2 in;
+    Vec2 target;
+    if (fit_.pair(i, &in, &target) != Status::Ok) {
+      return -1.0;
+    }
+    const Vec2 out = (net == nullptr) ? in : net->evaluate(in);
+    const double rx = out.x() - target.x();
+    const double ry = out.y() - target.y();
+    if (!std::isfinite(rx) || !std::isfinite(ry) || std::fabs(rx) > 1e150 || std::fabs(ry) > 1e150) {
+      return -1.0;
+    }
+    sse += rx * rx + ry * ry;
+    m += 2;
+  }
+  return m == 0 ? -1.0 : sse / static_cast<double>(m);
+}
+
+Status Calibrator::correct(const Vec3& measured, Vec3* corrected) {
+  GPSATT_ASSERT(corrected != nullptr);
+  *corrected = measured;
+  Vec2 xy;
+  if (!finite_vec(measured) || los::to_stereographic(measured, &xy) != Status::Ok) {
+    ++report_.correction_rejects;
+    return Status::InvalidArgument;
+  }
+  if (!has_active_) {
+    return Status::Ok;  // the identity
+  }
+  *corrected = los::from_stereographic(active_.evaluate(xy));
+  ++report_.corrections;
+  return Status::Ok;
+}
+
+}  // namespace gpsatt::calib

@@ -1,0 +1,206 @@
+// The calibrator: trains a candidate network on the calibration window with
+// bounded Levenberg-Marquardt work per call while the active network keeps
+// correcting, validates the candidate, and only then swaps it in.
+//
+// Training pairs (method.md section 6): input the stereographic image of the
+// measured body-frame LOS u of a window sample; target the image of its
+// reference-frame LOS s rotated into the body frame by the attitude of its
+// epoch, A_epoch s. In the known mode the owner sets each epoch's attitude
+// from its ATTITUDE_REFERENCE; in the unknown mode from the attitudes it
+// estimates (the outer loop belongs to the owner). The window is read
+// through WindowSource, in place; it must not change while a training runs
+// (a change of its size is detected and fails the training).
+//
+// Lifecycle: configure(params) once (and again to change them), set the
+// epoch attitudes, begin_training(source), train(budget) each frame until it
+// reports an end, correct() at any time. See fsw/calib/README.md.
+#pragma once
+
+#include "fsw/calib/levenberg_marquardt.hpp"
+#include "fsw/calib/mlp.hpp"
+#include "fsw/core/capacities.hpp"
+#include "fsw/core/status.hpp"
+#include "fsw/core/types.hpp"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+namespace gpsatt::calib {
+
+// One sample of the calibration window, as the calibrator needs it.
+struct WindowSample {
+  Vec3 measured = Vec3::Zero();   // raw body-frame LOS, unit
+  Vec3 reference = Vec3::Zero();  // reference-frame LOS s, unit
+  std::size_t epoch = 0;          // window epoch, < cap::kWindowEpochs
+};
+
+// The calibrator's view of the calibration window (implemented over the
+// phase buffer by its owner). No destructor is virtual: sources are never
+// deleted through this interface (and flight code has no delete).
+class WindowSource {
+ public:
+  virtual std::size_t size() const = 0;  // samples, <= cap::kWindowEntries
+  // Sample i (< size()); a Status other than Ok drops the sample from training.
+  virtual Status sample(std::size_t i, WindowSample* out) const = 0;
+
+ protected:
+  WindowSource() = default;
+  WindowSource(const WindowSource&) = default;
+  WindowSource& operator=(const WindowSource&) = default;
+  ~WindowSource() = default;
+};
+
+struct CalibratorParams {
+  std::size_t hidden_units = cap::kMaxHiddenUnits;  // 1..cap::kMaxHiddenUnits
+  std::uint64_t seed = 1;                           // Nguyen-Widrow initialisation
+  std::size_t validation_stride = 5;  // every k-th usable sample held out; 0 none, never 1
+  LmSettings lm{};                    // the solver's damping and stopping rules
+};
+
+// Pure: Ok when every field is in range, else InvalidArgument.
+[[nodiscard]] Status validate_calibrator_params(const CalibratorParams& p);
+
+// Why the last training ended without a swap.
+enum class CandidateRejection : std::uint8_t {
+  None = 0,
+  NoSamples,        // too few usable samples to train and validate
+  SolverFailed,     // the solver stopped NotFinite (or could not start)
+  NotFinite,        // the candidate's parameters or losses are not finite
+  NoImprovement,    // validation mse not below the identity's (or the active network's)
+  SourceChanged,    // the window changed under the training
+  Aborted,          // abort_training()
+};
+
+const char* candidate_rejection_name(CandidateRejection r);
+
+// What train() reports.
+enum class TrainingProgress : std::uint8_t {
+  Idle,      // no training under way
+  Running,   // call again next frame
+  Accepted,  // the candidate passed validation and is now active
+  Rejected,  // the candidate failed validation; the active network is unchanged
+};
+
+// Telemetry of the calibrator (one CALIBRATION packet's worth).
+struct CalibratorReport {
+  LmState solver_state = LmState::Idle;
+  CandidateRejection last_rejection = CandidateRejection::None;
+  bool active = false;                    // a trained network is correcting
+  std::size_t iterations = 0;             // of the current or last training
+  std::size_t trials = 0;
+  std::size_t samples_used = 0;           // usable samples of the current or last training
+  std::size_t samples_skipped = 0;        // dropped: bad sample, no attitude, not finite
+  std::size_t validation_samples = 0;
+  double training_mse = 0.0;              // squared stereographic units
+  double validation_mse = 0.0;
+  double identity_validation_mse = 0.0;   // the raw LOS' error on the same samples
+  double active_validation_mse = 0.0;     // the active network's at the last swap
+  std::uint32_t trainings_started = 0;
+  std::uint32_t candidates_accepted = 0;
+  std::uint32_t candidates_rejected = 0;
+  std::uint32_t corrections = 0;          // correct() calls that applied a network
+  std::uint32_t correction_rejects = 0;   // correct() inputs refused (not finite, no image)
+};
+
+// The training set seen as a least-squares model (see levenberg_marquardt.hpp):
+// usable window samples only, through an index map.
+class WindowFit {
+ public:
+  static constexpr std::size_t kResiduals = 2;
+  static constexpr std::size_t kMaxSamples = cap::kWindowEntries;
+
+  std::size_t parameter_count() const { return Mlp::parameter_count(hidden_); }
+  std::size_t sample_count() const { return count_; }
+  bool is_validation(std::size_t i) const { return stride_ > 0 && i % stride_ == stride_ - 1; }
+  Status residuals(std::size_t i, const double* params, double* r) const;
+  Status residuals_and_jacobian(std::size_t i, const double* params, double* r, double* rows,
+                                std::size_t stride) const;
+
+  // The stereographic input and target of usable sample i.
+  Status pair(std::size_t i, Vec2* input, Vec2* target) const;
+
+ private:
+  friend class Calibrator;
+  const WindowSource* source_ = nullptr;
+  const std::array<double, 4 * cap::kWindowEpochs>* attitudes_ = nullptr;  // (w, x, y, z) an epoch
+  std::size_t hidden_ = 0;
+  std::size_t stride_ = 0;
+  std::size_t count_ = 0;
+  std::array<std::uint16_t, cap::kWindowEntries> index_{};  // usable sample -> source sample
+};
+
+static_assert(cap::kWindowEntries <= 65535, "the index map holds 16-bit sample numbers");
+
+class Calibrator {
+ public:
+  using Solver = LevenbergMarquardt<WindowFit, cap::kMaxMlpParameters>;
+
+  // Checks and applies the parameters; the active network becomes the
+  // identity, any training is dropped, every epoch attitude cleared.
+  // InvalidArgument (and no change) on bad parameters.
+  Status configure(const CalibratorParams& params);
+  bool configured() const { return configured_; }
+
+  // Replaces the solver settings for the next training (a telecommand's
+  // tuning), keeping the active network. NotReady while a training runs;
+  // InvalidArgument (and no change) for settings out of range.
+  Status set_lm_settings(const LmSettings& lm);
+
+  // The attitude (reference to body) of window epoch `epoch`, used for the
+  // targets of its samples. InvalidArgument for an epoch beyond the
+  // capacity, or a quaternion not finite or not of unit norm within 1e-6.
+  Status set_epoch_attitude(std::size_t epoch, const Quat& attitude);
+  void clear_epoch_attitudes();
+  bool has_epoch_attitude(std::size_t epoch) const;
+
+  // Starts a training of a fresh candidate (Nguyen-Widrow from the seed, or
+  // the active network's weights if warm_start) on the usable samples of
+  // the source. NotReady if not configured; InvalidArgument for a null
+  // source; Rejected (CandidateRejection::NoSamples / SolverFailed) if it
+  // cannot start. The active network is untouched either way.
+  Status begin_training(const WindowSource* source, bool warm_start);
+
+  // At most `budget` LM iterations; when the solver ends, validates the
+  // candidate and swaps it in if it passes.
+  TrainingProgress train(std::size_t budget);
+
+  // Drops the training under way (the active network stays).
+  void abort_training();
+  bool training() const { return training_; }
+
+  // The calibrated LOS of a measured body-frame LOS, by the active network
+  // (the identity until a candidate has been accepted). InvalidArgument (and
+  // *corrected = measured) for an input without a stereographic image.
+  Status correct(const Vec3& measured, Vec3* corrected);
+
+  const Mlp& active() const { return active_; }
+  const Mlp& candidate() const { return candidate_; }
+  const Solver& solver() const { return solver_; }
+  const WindowFit& fit() const { return fit_; }
+  const CalibratorReport& report() const { return report_; }
+
+ private:
+  Status build_index(const WindowSource* source);
+  Vec3 rotate(std::size_t epoch, const Vec3& s) const;
+  double network_validation_mse(const Mlp* net) const;
+  TrainingProgress finish_training();
+  TrainingProgress reject(CandidateRejection why);
+
+  // Every member starts at zero, so that a static Calibrator lives in .bss
+  // (see kZeroLmSettings); configure() sets the parameters.
+  bool configured_ = false;
+  bool training_ = false;
+  bool has_active_ = false;
+  CalibratorParams params_{0, 0, 0, kZeroLmSettings};
+  std::size_t source_size_ = 0;
+  Mlp active_{};
+  Mlp candidate_{};
+  std::array<double, 4 * cap::kWindowEpochs> attitudes_{};  // unit quaternions, scalar first
+  std::array<bool, cap::kWindowEpochs> attitude_set_{};
+  WindowFit fit_{};
+  Solver solver_{};
+  CalibratorReport report_{};
+};
+
+}  // namespace gpsatt::calib
