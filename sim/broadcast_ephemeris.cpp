@@ -20,9 +20,9 @@ BroadcastEphemeris makeBroadcastEphemeris(const GpsSatellite& sat, const GpsTime
   b.i0 = el.i;
   b.omega = el.argp;
   b.m0 = wrapPi(el.m0 + meanMotion(el.a, k::kMu) * t_toe);
-  b.omega0 = wrapPi(el.raan - k::kEarthRotationRate *
-                                  (static_cast<double>(toe.week - epoch.week) * k::kSecondsPerWeek -
-                                   epoch.tow));
+  b.omega0 = wrapPi(
+      el.raan - k::kEarthRotationRate *
+                    (static_cast<double>(toe.week - epoch.week) * k::kSecondsPerWeek - epoch.tow));
   b.iode = iode % 256;
   return b;
 }

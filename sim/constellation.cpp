@@ -129,9 +129,9 @@ std::vector<GpsSatellite> loadYuma(const std::string& path, const GpsTime& epoch
     // the almanac's week) is OMEGA0 + OMEGAdot (t - toa) - omegaE t. At the
     // epoch the inertial axes are ECEF, so that is the inertial RAAN.
     const double t_in_week = dt + toa;
-    s.elements.raan = wrapPi(field(r, "Right Ascen at Week(rad)") +
-                             field(r, "Rate of Right Ascen(r/s)") * dt -
-                             k::kEarthRotationRate * t_in_week);
+    s.elements.raan =
+        wrapPi(field(r, "Right Ascen at Week(rad)") + field(r, "Rate of Right Ascen(r/s)") * dt -
+               k::kEarthRotationRate * t_in_week);
     s.elements.m0 = wrapPi(field(r, "Mean Anom(rad)") + meanMotion(s.elements.a, k::kMu) * dt);
     sats.push_back(s);
   }

@@ -46,7 +46,9 @@ double solveKepler(double m, double e) {
   return ecc + (m - mr);
 }
 
-double meanMotion(double a, double mu) { return std::sqrt(mu / (a * a * a)); }
+double meanMotion(double a, double mu) {
+  return std::sqrt(mu / (a * a * a));
+}
 
 double eccentricToTrueAnomaly(double ecc_anomaly, double e) {
   const double s = std::sqrt(1.0 - e * e) * std::sin(ecc_anomaly);

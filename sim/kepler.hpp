@@ -7,12 +7,12 @@ namespace gpsatt::sim {
 
 // Classical elements at the scenario epoch (t = 0), inertial frame, SI units.
 struct KeplerElements {
-  double a = 0.0;      // semi-major axis, m
-  double e = 0.0;      // eccentricity, [0, 1)
-  double i = 0.0;      // inclination, rad
-  double raan = 0.0;   // right ascension of the ascending node, rad
-  double argp = 0.0;   // argument of perigee, rad
-  double m0 = 0.0;     // mean anomaly at t = 0, rad
+  double a = 0.0;     // semi-major axis, m
+  double e = 0.0;     // eccentricity, [0, 1)
+  double i = 0.0;     // inclination, rad
+  double raan = 0.0;  // right ascension of the ascending node, rad
+  double argp = 0.0;  // argument of perigee, rad
+  double m0 = 0.0;    // mean anomaly at t = 0, rad
 };
 
 struct OrbitState {

@@ -27,7 +27,8 @@ void NormalizedLegendre::evaluate(double theta) {
   // Sectoral terms: Pbar_11 = sqrt(3) u, Pbar_mm = sqrt((2m+1)/(2m)) u Pbar_{m-1,m-1}.
   for (int m = 1; m <= nmax_; ++m) {
     const double f = (m == 1) ? std::sqrt(3.0) : std::sqrt((2.0 * m + 1.0) / (2.0 * m));
-    p_[static_cast<std::size_t>(index(m, m))] = f * u * p_[static_cast<std::size_t>(index(m - 1, m - 1))];
+    p_[static_cast<std::size_t>(index(m, m))] =
+        f * u * p_[static_cast<std::size_t>(index(m - 1, m - 1))];
   }
   for (int m = 0; m <= nmax_; ++m) {
     if (m + 1 <= nmax_) {

@@ -22,7 +22,8 @@
 namespace {
 
 int usage(const char* msg) {
-  std::fprintf(stderr, "gpsatt-sim: %s\nusage: gpsatt-sim --scenario FILE --out DIR [--link SPEC]\n", msg);
+  std::fprintf(stderr,
+               "gpsatt-sim: %s\nusage: gpsatt-sim --scenario FILE --out DIR [--link SPEC]\n", msg);
   return 2;
 }
 
@@ -69,7 +70,8 @@ int main(int argc, char** argv) {
     }
     TruthWriter tw(truth);
     const std::string spec = link.empty() ? "file:" + out_dir + "/receiver.bin" : link;
-    gpsatt::hal::host::OpenResult opened = gpsatt::hal::host::open_link(spec, gpsatt::hal::host::Access::Write);
+    gpsatt::hal::host::OpenResult opened =
+        gpsatt::hal::host::open_link(spec, gpsatt::hal::host::Access::Write);
     if (!opened.link) {
       throw std::runtime_error(opened.error);
     }

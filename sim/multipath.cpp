@@ -83,8 +83,8 @@ double MultipathField::operator()(const Eigen::Vector3d& u) const {
 }
 
 double MultipathField::capRms(double cap_colatitude_rad) const {
-  const int nx = degree_ + 8;          // f^2 is a polynomial of degree <= 2N in cos theta per order
-  const int nphi = 2 * degree_ + 2;    // exact for trigonometric products up to order 2N
+  const int nx = degree_ + 8;        // f^2 is a polynomial of degree <= 2N in cos theta per order
+  const int nphi = 2 * degree_ + 2;  // exact for trigonometric products up to order 2N
   std::vector<double> x, w;
   gaussLegendre(nx, std::cos(cap_colatitude_rad), 1.0, x, w);
   double sum = 0.0, wsum = 0.0;

@@ -27,8 +27,8 @@ void PacketWriter::send(const P& p, hal::Apid apid) {
   std::uint16_t& seq = seq_[hal::apid_index(apid)];
   const hal::EncodeResult r = hal::encode(p, seq, buf, sizeof buf);
   if (!r.ok()) {
-    throw std::runtime_error(std::string("cannot encode a ") + hal::apid_name(apid) + " packet: " +
-                             hal::hal_status_name(r.status));
+    throw std::runtime_error(std::string("cannot encode a ") + hal::apid_name(apid) +
+                             " packet: " + hal::hal_status_name(r.status));
   }
   seq = static_cast<std::uint16_t>((seq + 1) % 16384);
   std::size_t done = 0;
@@ -57,15 +57,16 @@ void PacketWriter::writeEpoch(Simulator& sim, const EpochTruth& ep) {
     send(tc, hal::Apid::Telecommand);
     tc.epoch = hal::GpsTime{};
     tc.opcode = hal::Opcode::SetCalibrationMode;
-    tc.arg = static_cast<std::uint8_t>(sc.calibration_mode == "known" ? hal::CalibrationMode::Known
-                                                                      : hal::CalibrationMode::Unknown);
+    tc.arg =
+        static_cast<std::uint8_t>(sc.calibration_mode == "known" ? hal::CalibrationMode::Known
+                                                                 : hal::CalibrationMode::Unknown);
     send(tc, hal::Apid::Telecommand);
     tc.opcode = hal::Opcode::SetHiddenUnits;
     tc.arg = static_cast<std::uint8_t>(sc.hidden_units);
     send(tc, hal::Apid::Telecommand);
   }
-  if (last_ephemeris_t_ < 0.0 ||
-      std::floor(ep.t / kEphemerisIntervalS + 1e-9) > std::floor(last_ephemeris_t_ / kEphemerisIntervalS + 1e-9)) {
+  if (last_ephemeris_t_ < 0.0 || std::floor(ep.t / kEphemerisIntervalS + 1e-9) >
+                                     std::floor(last_ephemeris_t_ / kEphemerisIntervalS + 1e-9)) {
     last_ephemeris_t_ = ep.t;
     for (const auto& s : sim.satellites()) {
       const std::size_t slot = static_cast<std::size_t>(s.prn) % iode_.size();

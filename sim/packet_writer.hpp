@@ -17,7 +17,7 @@
 namespace gpsatt::sim {
 
 constexpr double kEphemerisIntervalS = 7200.0;  // a new set for every satellite every 2 h
-constexpr double kReceiverCn0DbHz = 45.0;       // reported on every antenna (docs/method.md section 8)
+constexpr double kReceiverCn0DbHz = 45.0;  // reported on every antenna (docs/method.md section 8)
 
 // Simulation time -> the packets' week and nanoseconds of week.
 hal::GpsTime toHalTime(const GpsTime& t);

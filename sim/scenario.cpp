@@ -34,7 +34,8 @@ class Reader {
  public:
   explicit Reader(std::string file) : file_(std::move(file)) {}
 
-  [[noreturn]] void fail(const toml::node& n, const std::string& key, const std::string& msg) const {
+  [[noreturn]] void fail(const toml::node& n, const std::string& key,
+                         const std::string& msg) const {
     throw ScenarioError(file_, static_cast<long>(n.source().begin.line), key, msg);
   }
 
@@ -52,27 +53,30 @@ class Reader {
     fail(n, key, "expected a number");
   }
 
-  double number(const toml::node& n, const std::string& key, double lo, double hi, bool lo_open = false,
-                bool hi_open = false) const {
+  double number(const toml::node& n, const std::string& key, double lo, double hi,
+                bool lo_open = false, bool hi_open = false) const {
     const double v = number(n, key);
     const bool below = lo_open ? !(v > lo) : !(v >= lo);
     const bool above = hi_open ? !(v < hi) : !(v <= hi);
     if (below || above) {
-      fail(n, key, "must be in " + std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) +
-                       (hi_open ? ")" : "]") + ", got " + num(v));
+      fail(n, key,
+           "must be in " + std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) +
+               (hi_open ? ")" : "]") + ", got " + num(v));
     }
     return v;
   }
 
-  std::int64_t integer(const toml::node& n, const std::string& key, std::int64_t lo, std::int64_t hi) const {
+  std::int64_t integer(const toml::node& n, const std::string& key, std::int64_t lo,
+                       std::int64_t hi) const {
     const auto* i = n.as_integer();
     if (i == nullptr) {
       fail(n, key, "expected an integer");
     }
     const std::int64_t v = i->get();
     if (v < lo || v > hi) {
-      fail(n, key, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                       std::to_string(v));
+      fail(n, key,
+           "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+               std::to_string(v));
     }
     return v;
   }
@@ -93,7 +97,8 @@ class Reader {
     return s->get();
   }
 
-  std::string choice(const toml::node& n, const std::string& key, const std::vector<std::string>& allowed) const {
+  std::string choice(const toml::node& n, const std::string& key,
+                     const std::vector<std::string>& allowed) const {
     const std::string v = string(n, key);
     std::string list;
     for (const auto& a : allowed) {
@@ -106,7 +111,8 @@ class Reader {
   }
 
   template <std::size_t N>
-  std::array<double, N> numbers(const toml::node& n, const std::string& key, double lo, double hi) const {
+  std::array<double, N> numbers(const toml::node& n, const std::string& key, double lo,
+                                double hi) const {
     const auto* a = n.as_array();
     if (a == nullptr || a->size() != N) {
       fail(n, key, "expected an array of " + std::to_string(N) + " numbers");
@@ -118,8 +124,8 @@ class Reader {
     return out;
   }
 
-  std::array<std::array<double, 3>, 3> matrix3(const toml::node& n, const std::string& key, double lo,
-                                               double hi) const {
+  std::array<std::array<double, 3>, 3> matrix3(const toml::node& n, const std::string& key,
+                                               double lo, double hi) const {
     const auto* a = n.as_array();
     if (a == nullptr || a->size() != 3) {
       fail(n, key, "expected an array of 3 arrays of 3 numbers");
@@ -147,7 +153,8 @@ std::string dirOf(const std::string& path) {
 
 }  // namespace
 
-Scenario parseScenario(const std::string& text, const std::string& file, const std::string& base_dir) {
+Scenario parseScenario(const std::string& text, const std::string& file,
+                       const std::string& base_dir) {
   Reader rd(file);
   toml::table root;
   try {
@@ -194,9 +201,11 @@ Scenario parseScenario(const std::string& text, const std::string& file, const s
     s.yuma_file = rd.string(n, k);
     if (!s.yuma_file.empty()) {
       const std::filesystem::path given(s.yuma_file);
-      s.yuma_path = (given.is_absolute() ? given : std::filesystem::absolute(std::filesystem::path(base_dir) / given))
-                        .lexically_normal()
-                        .string();
+      s.yuma_path =
+          (given.is_absolute() ? given
+                               : std::filesystem::absolute(std::filesystem::path(base_dir) / given))
+              .lexically_normal()
+              .string();
       std::ifstream probe(s.yuma_path);
       if (!probe) {
         rd.fail(n, k, "cannot open almanac '" + s.yuma_path + "'");
@@ -259,7 +268,9 @@ Scenario parseScenario(const std::string& text, const std::string& file, const s
     s.max_channels = rd.integer(n, k, 1, 12);  // the receiver's (and the ICD's) 12 channels
   };
   auto& mp = schema["multipath"];
-  mp["enabled"] = [&](const toml::node& n, const std::string& k) { s.multipath_enabled = rd.boolean(n, k); };
+  mp["enabled"] = [&](const toml::node& n, const std::string& k) {
+    s.multipath_enabled = rd.boolean(n, k);
+  };
   mp["degree"] = [&](const toml::node& n, const std::string& k) {
     s.multipath_degree = rd.integer(n, k, 1, 60);
   };
@@ -270,7 +281,9 @@ Scenario parseScenario(const std::string& text, const std::string& file, const s
     s.multipath_seed = rd.integer(n, k, 0, INT64_MAX);
   };
   auto& no = schema["noise"];
-  no["enabled"] = [&](const toml::node& n, const std::string& k) { s.noise_enabled = rd.boolean(n, k); };
+  no["enabled"] = [&](const toml::node& n, const std::string& k) {
+    s.noise_enabled = rd.boolean(n, k);
+  };
   no["phase_sigma_m"] = [&](const toml::node& n, const std::string& k) {
     s.phase_sigma_m = rd.number(n, k, 0.0, 0.1);
   };
@@ -305,7 +318,8 @@ Scenario parseScenario(const std::string& text, const std::string& file, const s
   // Checks across keys.
   if (s.constellation_model == "yuma" && s.yuma_file.empty()) {
     const long line = model_node ? static_cast<long>(model_node->source().begin.line) : 0;
-    throw ScenarioError(file, line, "constellation.yuma_file", "must name an almanac when model = \"yuma\"");
+    throw ScenarioError(file, line, "constellation.yuma_file",
+                        "must name an almanac when model = \"yuma\"");
   }
   if (s.semi_major_axis_m * (1.0 - s.eccentricity) < 6.4781e6) {  // perigee above 100 km
     const long line = sma_node ? static_cast<long>(sma_node->source().begin.line) : 0;

@@ -21,7 +21,7 @@ struct Scenario {
   double start_gps_seconds = 0.0;
   // [constellation]
   std::string constellation_model = "thesis";  // "thesis" | "yuma"
-  std::string yuma_file;  // as written in the file
+  std::string yuma_file;                       // as written in the file
   std::string yuma_path;  // resolved: relative to the scenario file's directory
   // [user_orbit]
   double semi_major_axis_m = 7.0e6;
@@ -33,9 +33,11 @@ struct Scenario {
   // [attitude]
   std::array<double, 4> quaternion{1.0, 0.0, 0.0, 0.0};
   std::array<double, 3> misalignment_deg{0.0, 0.0, 0.0};
-  double reference_noise_deg = 0.0;  // 1-sigma per axis of the ATTITUDE_REFERENCE packets (added key)
+  double reference_noise_deg =
+      0.0;  // 1-sigma per axis of the ATTITUDE_REFERENCE packets (added key)
   // [array]
-  std::array<std::array<double, 3>, 3> baselines_m{{{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {1.0, 1.0, 0.0}}};
+  std::array<std::array<double, 3>, 3> baselines_m{
+      {{1.0, 0.0, 0.0}, {0.0, 1.0, 0.0}, {1.0, 1.0, 0.0}}};
   std::array<std::array<double, 3>, 3> baseline_error_m{};
   std::array<double, 3> line_bias_cycles{};
   // [visibility]
@@ -56,7 +58,8 @@ struct Scenario {
 
 class ScenarioError : public std::runtime_error {
  public:
-  ScenarioError(const std::string& file, long line, const std::string& key, const std::string& message);
+  ScenarioError(const std::string& file, long line, const std::string& key,
+                const std::string& message);
   const std::string& line_text() const { return text_; }
 
  private:
@@ -68,7 +71,8 @@ Scenario loadScenario(const std::string& path);
 
 // The same from a string (file is the name used in error lines; relative
 // almanac paths resolve against base_dir).
-Scenario parseScenario(const std::string& text, const std::string& file, const std::string& base_dir);
+Scenario parseScenario(const std::string& text, const std::string& file,
+                       const std::string& base_dir);
 
 // The scenario as TOML with every key written (the run's DIR/scenario.toml).
 std::string formatScenario(const Scenario& s);

@@ -13,7 +13,9 @@ int epochsIn(double hours, double step_s) {
   return static_cast<int>(std::floor(hours * 3600.0 / step_s + 1e-9));
 }
 
-Eigen::Vector3d vec(const std::array<double, 3>& a) { return Eigen::Vector3d(a[0], a[1], a[2]); }
+Eigen::Vector3d vec(const std::array<double, 3>& a) {
+  return Eigen::Vector3d(a[0], a[1], a[2]);
+}
 
 }  // namespace
 
@@ -34,7 +36,8 @@ Simulator::Simulator(const Scenario& scenario)
   user_.raan = sc_.raan_deg * k::kDeg;
   user_.argp = sc_.arg_perigee_deg * k::kDeg;
   user_.m0 = trueToMeanAnomaly(sc_.true_anomaly_deg * k::kDeg, sc_.eccentricity);
-  sats_ = (sc_.constellation_model == "yuma") ? loadYuma(sc_.yuma_path, epoch_) : thesisConstellation();
+  sats_ =
+      (sc_.constellation_model == "yuma") ? loadYuma(sc_.yuma_path, epoch_) : thesisConstellation();
   for (std::size_t i = 0; i < 3; ++i) {
     array_.baselines[i] = vec(sc_.baselines_m[i]);
     array_.baseline_error[i] = vec(sc_.baseline_error_m[i]);
@@ -42,12 +45,15 @@ Simulator::Simulator(const Scenario& scenario)
   }
   for (std::size_t a = 0; a < 4; ++a) {
     const double rms = sc_.multipath_enabled ? sc_.multipath_rms_m[a] : 0.0;
-    mp_[a] = std::make_unique<MultipathField>(static_cast<int>(sc_.multipath_degree), rms,
-                                              deriveSeed(static_cast<std::uint64_t>(sc_.multipath_seed), 100 + a));
+    mp_[a] = std::make_unique<MultipathField>(
+        static_cast<int>(sc_.multipath_degree), rms,
+        deriveSeed(static_cast<std::uint64_t>(sc_.multipath_seed), 100 + a));
   }
 }
 
-OrbitState Simulator::userState(double t) const { return propagate(user_, k::kMu, t); }
+OrbitState Simulator::userState(double t) const {
+  return propagate(user_, k::kMu, t);
+}
 
 Eigen::Vector3d Simulator::gpsPosition(int sat_index, double t) const {
   return propagate(sats_[static_cast<std::size_t>(sat_index)].elements, k::kMu, t).r;
@@ -80,14 +86,16 @@ EpochTruth Simulator::next() {
       cands.push_back(Candidate{static_cast<int>(i), c.elevation});
     }
   }
-  const auto chosen = selectChannels(cands, kMaskAngleDeg * k::kDeg, static_cast<int>(sc_.max_channels));
+  const auto chosen =
+      selectChannels(cands, kMaskAngleDeg * k::kDeg, static_cast<int>(sc_.max_channels));
   for (const auto& cand : chosen) {
     ChannelTruth c = all[static_cast<std::size_t>(cand.index)];
     std::array<double, 4> mp{};
     std::array<double, 4> noise{};
     for (std::size_t ant = 0; ant < 4; ++ant) {
       mp[ant] = (*mp_[ant])(c.antenna);
-      const double n = noise_rng_.normal();  // drawn always: the stream does not depend on the switch
+      const double n =
+          noise_rng_.normal();  // drawn always: the stream does not depend on the switch
       noise[ant] = sc_.noise_enabled ? sc_.phase_sigma_m * n : 0.0;
     }
     c.sd = singleDifferences(array_, c.antenna, mp, noise);

@@ -33,10 +33,10 @@ struct ChannelTruth {
 
 struct EpochTruth {
   int index = 0;
-  double t = 0.0;          // s since the scenario epoch
-  bool calibration = true; // phase cal (else eval)
+  double t = 0.0;           // s since the scenario epoch
+  bool calibration = true;  // phase cal (else eval)
   GpsTime time;
-  OrbitState user;         // inertial
+  OrbitState user;                     // inertial
   std::vector<ChannelTruth> channels;  // highest elevation first
 };
 
@@ -52,7 +52,9 @@ class Simulator {
   double epochTime(int k) const { return k * sc_.step_s; }
   const std::vector<GpsSatellite>& satellites() const { return sats_; }
   const AttitudeModel& attitude() const { return att_; }
-  const MultipathField& multipath(int antenna) const { return *mp_[static_cast<std::size_t>(antenna)]; }
+  const MultipathField& multipath(int antenna) const {
+    return *mp_[static_cast<std::size_t>(antenna)];
+  }
   const ArrayGeometry& array() const { return array_; }
 
   // The epochs must be asked for in order 0, 1, 2, ... (the noise stream).

@@ -32,7 +32,9 @@ Eigen::Matrix3d r3(double x) {
   return m;
 }
 
-Eigen::Matrix3d inertialToEcef(double t) { return r3(k::kEarthRotationRate * t); }
+Eigen::Matrix3d inertialToEcef(double t) {
+  return r3(k::kEarthRotationRate * t);
+}
 
 Eigen::Vector3d ecefPosition(const Eigen::Vector3d& r_inertial, double t) {
   return inertialToEcef(t) * r_inertial;

@@ -11,8 +11,8 @@
 namespace gpsatt::sim {
 
 struct GpsTime {
-  int week = 0;       // full GPS week number (no 1024 roll-over)
-  double tow = 0.0;   // seconds of week, [0, 604800)
+  int week = 0;      // full GPS week number (no 1024 roll-over)
+  double tow = 0.0;  // seconds of week, [0, 604800)
 };
 
 // t seconds after `epoch`, normalised to [0, 604800) seconds of week.

@@ -14,7 +14,9 @@ std::string formatDouble(double v) {
   return std::string(buf, r.ptr);
 }
 
-TruthWriter::TruthWriter(std::ostream& out) : out_(out) { out_ << kTruthHeader << '\n'; }
+TruthWriter::TruthWriter(std::ostream& out) : out_(out) {
+  out_ << kTruthHeader << '\n';
+}
 
 void TruthWriter::write(const EpochTruth& ep, const Eigen::Quaterniond& q) {
   const std::string head = formatDouble(ep.t) + (ep.calibration ? ",cal," : ",eval,");
@@ -24,16 +26,22 @@ void TruthWriter::write(const EpochTruth& ep, const Eigen::Quaterniond& q) {
       row += ',';
       row += formatDouble(v);
     };
-    for (int i = 0; i < 3; ++i) add(c.ref(i));
-    for (int i = 0; i < 3; ++i) add(c.body(i));
+    for (int i = 0; i < 3; ++i)
+      add(c.ref(i));
+    for (int i = 0; i < 3; ++i)
+      add(c.body(i));
     add(q.w());
     add(q.x());
     add(q.y());
     add(q.z());
-    for (double v : c.sd.sd_cycles) add(v);
-    for (double v : c.sd.multipath_cycles) add(v);
-    for (int i = 0; i < 3; ++i) add(ep.user.r(i));
-    for (int i = 0; i < 3; ++i) add(c.gps(i));
+    for (double v : c.sd.sd_cycles)
+      add(v);
+    for (double v : c.sd.multipath_cycles)
+      add(v);
+    for (int i = 0; i < 3; ++i)
+      add(ep.user.r(i));
+    for (int i = 0; i < 3; ++i)
+      add(c.gps(i));
     out_ << row << '\n';
   }
 }

@@ -21,9 +21,10 @@ double antennaElevation(const Eigen::Vector3d& u_antenna) {
 
 std::vector<Candidate> selectChannels(std::vector<Candidate> candidates, double mask_rad,
                                       int max_channels) {
-  candidates.erase(std::remove_if(candidates.begin(), candidates.end(),
-                                  [mask_rad](const Candidate& c) { return c.elevation < mask_rad; }),
-                   candidates.end());
+  candidates.erase(
+      std::remove_if(candidates.begin(), candidates.end(),
+                     [mask_rad](const Candidate& c) { return c.elevation < mask_rad; }),
+      candidates.end());
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
     return a.elevation != b.elevation ? a.elevation > b.elevation : a.index < b.index;
   });

@@ -18,8 +18,8 @@ bool earthOccults(const Eigen::Vector3d& r_user, const Eigen::Vector3d& r_gps, d
 double antennaElevation(const Eigen::Vector3d& u_antenna);
 
 struct Candidate {
-  int index = 0;               // into the constellation
-  double elevation = 0.0;      // rad, antenna frame
+  int index = 0;           // into the constellation
+  double elevation = 0.0;  // rad, antenna frame
 };
 
 // Keeps the candidates at or above the mask, sorts by elevation (highest

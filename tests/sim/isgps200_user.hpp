@@ -13,7 +13,7 @@ namespace gpsatt::simtest {
 
 // ECEF position (m) at GPS time (week, tow) from a broadcast set.
 inline Eigen::Vector3d isgps200Position(const sim::BroadcastEphemeris& eph, int week, double tow) {
-  const double mu = 3.986005e14;          // IS-GPS-200 WGS 84 value
+  const double mu = 3.986005e14;           // IS-GPS-200 WGS 84 value
   const double omega_e = 7.2921151467e-5;  // rad/s
   const double a = eph.sqrt_a * eph.sqrt_a;
   const double n0 = std::sqrt(mu / (a * a * a));
@@ -24,7 +24,8 @@ inline Eigen::Vector3d isgps200Position(const sim::BroadcastEphemeris& eph, int 
   for (int i = 0; i < 50; ++i) {  // Newton
     const double d = (ek - eph.e * std::sin(ek) - mk) / (1.0 - eph.e * std::cos(ek));
     ek -= d;
-    if (std::fabs(d) < 1e-15) break;
+    if (std::fabs(d) < 1e-15)
+      break;
   }
   const double nu = std::atan2(std::sqrt(1.0 - eph.e * eph.e) * std::sin(ek), std::cos(ek) - eph.e);
   const double phi = nu + eph.omega;

@@ -44,14 +44,16 @@ TEST(BroadcastEphemeris, TheUserAlgorithmReproducesTheThesisTruthBelowAMicrometr
 }
 
 TEST(BroadcastEphemeris, TheUserAlgorithmReproducesTheYumaTruthAcrossTheWeekRollover) {
-  const std::string path = std::string(GPSATT_SOURCE_DIR) + "/config/almanacs/yuma-week1134-2001.txt";
+  const std::string path =
+      std::string(GPSATT_SOURCE_DIR) + "/config/almanacs/yuma-week1134-2001.txt";
   const GpsTime epoch{1134, 589824.0};  // sets at 2 h and later fall in week 1135
   CHECK_TRUE(worstError(loadYuma(path, epoch), epoch) < 1e-6);
 }
 
 TEST(BroadcastEphemeris, TheSetHasNoHarmonicCorrectionsAndItsToeIsTheBroadcastTime) {
   const auto sats = thesisConstellation();
-  const BroadcastEphemeris eph = makeBroadcastEphemeris(sats[5], GpsTime{1134, 600000.0}, 7200.0, 3);
+  const BroadcastEphemeris eph =
+      makeBroadcastEphemeris(sats[5], GpsTime{1134, 600000.0}, 7200.0, 3);
   LONGS_EQUAL(1135, eph.week);
   DOUBLES_EQUAL(2400.0, eph.toe, 1e-9);
   LONGS_EQUAL(6, eph.prn);

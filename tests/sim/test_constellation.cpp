@@ -29,14 +29,14 @@ TEST(Constellation, TheTwentyFourSlotsAtTimeZeroMatchTheThesisTable) {
     DOUBLES_EQUAL(0.0, std::remainder(raan - expected_raan, 360.0), 1e-9);
     DOUBLES_EQUAL(55.0, std::acos(h.z()) * 180.0 / M_PI, 1e-9);
     DOUBLES_EQUAL(26560.0e3, st.r.norm(), 1e-6);
-    const double arglat =
-        std::atan2(st.r.dot(h.cross(node)), st.r.dot(node)) * 180.0 / M_PI;
+    const double arglat = std::atan2(st.r.dot(h.cross(node)), st.r.dot(node)) * 180.0 / M_PI;
     DOUBLES_EQUAL(0.0, std::remainder(arglat - table[slot - 1][plane - 1], 360.0), 1e-9);
   }
 }
 
 TEST(Constellation, TheYumaAlmanacLoadsEveryHealthySatellite) {
-  const std::string path = std::string(GPSATT_SOURCE_DIR) + "/config/almanacs/yuma-week1134-2001.txt";
+  const std::string path =
+      std::string(GPSATT_SOURCE_DIR) + "/config/almanacs/yuma-week1134-2001.txt";
   const GpsTime epoch{1134, 589824.0};
   const auto sats = loadYuma(path, epoch);
   LONGS_EQUAL(28, sats.size());
@@ -46,10 +46,11 @@ TEST(Constellation, TheYumaAlmanacLoadsEveryHealthySatellite) {
   DOUBLES_EQUAL(0.5037307739E-002, sats.front().elements.e, 1e-15);
   DOUBLES_EQUAL(5153.686523 * 5153.686523, sats.front().elements.a, 1e-6);
   DOUBLES_EQUAL(-0.3092456208E+001, sats.front().elements.m0, 1e-12);
-  DOUBLES_EQUAL(0.0,
-                std::remainder(sats.front().elements.raan - (0.1453014990E+001 - 7.2921151467e-5 * 589824.0),
-                               2.0 * M_PI),
-                1e-12);
+  DOUBLES_EQUAL(
+      0.0,
+      std::remainder(sats.front().elements.raan - (0.1453014990E+001 - 7.2921151467e-5 * 589824.0),
+                     2.0 * M_PI),
+      1e-12);
 }
 
 TEST(Constellation, AMissingAlmanacIsAnError) {

@@ -9,7 +9,8 @@ using gpsatt::sim::NormalizedLegendre;
 namespace {
 double factorialRatio(int n, int m) {  // (n - m)! / (n + m)!
   double r = 1.0;
-  for (int k = n - m + 1; k <= n + m; ++k) r /= k;
+  for (int k = n - m + 1; k <= n + m; ++k)
+    r /= k;
   return r;
 }
 }  // namespace
@@ -18,7 +19,8 @@ TEST_GROUP(Legendre){};
 
 TEST(Legendre, MatchesStdSphLegendreThroughDegree15) {
   // std::sph_legendre(n, m, theta) = (-1)^m sqrt((2n+1)/(4 pi) (n-m)!/(n+m)!) P_nm(cos theta),
-  // P_nm without the Condon-Shortley phase; so Pbar_nm = (-1)^m sqrt(4 pi (2 - delta_m0)) sph_legendre.
+  // P_nm without the Condon-Shortley phase; so Pbar_nm = (-1)^m sqrt(4 pi (2 - delta_m0))
+  // sph_legendre.
   NormalizedLegendre p(15);
   double worst = 0.0;
   for (int it = 0; it <= 36; ++it) {
@@ -27,8 +29,9 @@ TEST(Legendre, MatchesStdSphLegendreThroughDegree15) {
     for (int n = 0; n <= 15; ++n) {
       for (int m = 0; m <= n; ++m) {
         const double sign = (m % 2 == 0) ? 1.0 : -1.0;
-        const double ref = sign * std::sqrt(4.0 * M_PI * (m == 0 ? 1.0 : 2.0)) *
-                           std::sph_legendre(static_cast<unsigned>(n), static_cast<unsigned>(m), theta);
+        const double ref =
+            sign * std::sqrt(4.0 * M_PI * (m == 0 ? 1.0 : 2.0)) *
+            std::sph_legendre(static_cast<unsigned>(n), static_cast<unsigned>(m), theta);
         worst = std::fmax(worst, std::fabs(p.value(n, m) - ref));
       }
     }
@@ -79,7 +82,8 @@ TEST(Legendre, QuadratureConfirmsOrthonormalityOverTheSphere) {
       for (int q = m; q <= nmax; ++q) {
         const double azimuth_mean = (m == 0) ? 1.0 : 0.5;
         const double v =
-            0.5 * azimuth_mean * gram[static_cast<std::size_t>(NormalizedLegendre::index(n, m) * (nmax + 1) + q)];
+            0.5 * azimuth_mean *
+            gram[static_cast<std::size_t>(NormalizedLegendre::index(n, m) * (nmax + 1) + q)];
         worst = std::fmax(worst, std::fabs(v - (n == q ? 1.0 : 0.0)));
       }
     }

@@ -19,7 +19,8 @@ double midpointCapRms(const MultipathField& f) {
     const double w = std::sin(theta);
     for (int j = 0; j < np; ++j) {
       const double phi = (j + 0.5) * 2.0 * M_PI / np;
-      const Eigen::Vector3d u(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+      const Eigen::Vector3d u(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                              std::cos(theta));
       const double v = f(u);
       sum += w * v * v;
       wsum += w;

@@ -17,7 +17,9 @@ namespace {
 
 class MemoryLink : public hal::Link {
  public:
-  hal::IoResult read(std::uint8_t*, std::size_t) override { return {hal::HalStatus::EndOfStream, 0}; }
+  hal::IoResult read(std::uint8_t*, std::size_t) override {
+    return {hal::HalStatus::EndOfStream, 0};
+  }
   hal::IoResult write(const std::uint8_t* buf, std::size_t n) override {
     bytes.insert(bytes.end(), buf, buf + n);
     return {hal::HalStatus::Ok, n};
@@ -26,7 +28,8 @@ class MemoryLink : public hal::Link {
 };
 
 Scenario scenarioOf(const std::string& extra) {
-  return parseScenario("[scenario]\ncalibration_hours = 3.0\nevaluation_hours = 1.0\n" + extra, "t.toml", ".");
+  return parseScenario("[scenario]\ncalibration_hours = 3.0\nevaluation_hours = 1.0\n" + extra,
+                       "t.toml", ".");
 }
 
 std::vector<std::uint8_t> streamOf(const Scenario& sc, std::vector<EpochTruth>* epochs = nullptr) {
@@ -36,7 +39,8 @@ std::vector<std::uint8_t> streamOf(const Scenario& sc, std::vector<EpochTruth>* 
   for (int k = 0; k < sim.epochCount(); ++k) {
     const EpochTruth ep = sim.next();
     w.writeEpoch(sim, ep);
-    if (epochs) epochs->push_back(ep);
+    if (epochs)
+      epochs->push_back(ep);
   }
   return link.bytes;
 }
@@ -48,7 +52,8 @@ std::vector<hal::Packet> decodeAll(const std::vector<std::uint8_t>& bytes, hal::
   for (int guard = 0; guard < 1000000; ++guard) {
     const hal::FeedResult r = dec.feed(bytes.data() + off, bytes.size() - off);
     off += r.consumed;
-    if (r.status != hal::DecodeStatus::Accepted) break;
+    if (r.status != hal::DecodeStatus::Accepted)
+      break;
     out.push_back(dec.packet());
   }
   return out;
@@ -60,7 +65,8 @@ TEST_GROUP(PacketWriter){};
 
 TEST(PacketWriter, TheStreamDecodesWithoutARejectionInTheIcdOrder) {
   std::vector<EpochTruth> epochs;
-  const auto bytes = streamOf(scenarioOf("[flight]\ncalibration_mode = \"known\"\nhidden_units = 30\n"), &epochs);
+  const auto bytes =
+      streamOf(scenarioOf("[flight]\ncalibration_mode = \"known\"\nhidden_units = 30\n"), &epochs);
   hal::Decoder dec;
   const auto packets = decodeAll(bytes, dec);
   LONGS_EQUAL(0, dec.rejected_total());
@@ -81,7 +87,8 @@ TEST(PacketWriter, TheStreamDecodesWithoutARejectionInTheIcdOrder) {
   // Every epoch ends with its MEASUREMENT, preceded by its NAVIGATION.
   std::size_t k = 0;
   for (std::size_t i = 0; i < packets.size(); ++i) {
-    if (packets[i].apid != hal::Apid::Measurement) continue;
+    if (packets[i].apid != hal::Apid::Measurement)
+      continue;
     const hal::Measurement& m = packets[i].body.measurement;
     const EpochTruth& ep = epochs[k++];
     CHECK(m.time == toHalTime(ep.time));
@@ -92,7 +99,8 @@ TEST(PacketWriter, TheStreamDecodesWithoutARejectionInTheIcdOrder) {
       LONGS_EQUAL(hal::kChannelTracking | hal::kChannelAmbiguityResolved, m.channels[c].flags);
     }
     std::size_t j = i;
-    while (j > 0 && packets[j - 1].apid == hal::Apid::AttitudeReference) --j;
+    while (j > 0 && packets[j - 1].apid == hal::Apid::AttitudeReference)
+      --j;
     CHECK(packets[j - 1].apid == hal::Apid::Navigation);
     CHECK(packets[j - 1].body.navigation.time == m.time);
   }
@@ -129,11 +137,13 @@ TEST(PacketWriter, RelayedEphemerisAndNavigationReproduceTheTruthInEcef) {
     } else if (p.apid == hal::Apid::Navigation) {
       const EpochTruth& ep = epochs[k];
       const Eigen::Vector3d r = inertialToEcef(ep.t) * ep.user.r;
-      for (int i = 0; i < 3; ++i) worst_nav = std::fmax(worst_nav, std::fabs(p.body.navigation.position_m[i] - r(i)));
+      for (int i = 0; i < 3; ++i)
+        worst_nav = std::fmax(worst_nav, std::fabs(p.body.navigation.position_m[i] - r(i)));
     } else if (p.apid == hal::Apid::Measurement) {
       const EpochTruth& ep = epochs[k++];
       for (const auto& c : ep.channels) {
-        const Eigen::Vector3d user = simtest::isgps200Position(latest[c.prn], ep.time.week, ep.time.tow);
+        const Eigen::Vector3d user =
+            simtest::isgps200Position(latest[c.prn], ep.time.week, ep.time.tow);
         worst_gps = std::fmax(worst_gps, (user - inertialToEcef(ep.t) * c.gps).norm());
       }
     }

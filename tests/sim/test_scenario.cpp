@@ -39,8 +39,10 @@ TEST(Scenario, AnEmptyFileIsTheThesisScenario) {
 
 TEST(Scenario, EveryScenarioFileInConfigLoadsAndBuildsASimulator) {
   int files = 0;
-  for (const auto& entry : std::filesystem::directory_iterator(std::string(GPSATT_SOURCE_DIR) + "/config/scenarios")) {
-    if (entry.path().extension() != ".toml") continue;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(GPSATT_SOURCE_DIR) + "/config/scenarios")) {
+    if (entry.path().extension() != ".toml")
+      continue;
     ++files;
     std::string err;
     try {
@@ -61,13 +63,16 @@ TEST(Scenario, AMalformedScenarioGetsItsClearLine) {
                errorOf("[scenario]\nseed = 3\nstepp_s = 300.0\n").c_str());
   STRCMP_EQUAL("bad.toml:2: key 'noise.phase_sigma_m': expected a number",
                errorOf("[noise]\nphase_sigma_m = \"small\"\n").c_str());
-  STRCMP_EQUAL("bad.toml:4: key 'visibility.max_channels': must be in [1, 12], got 13",
-               errorOf("[visibility]\n\nearth_grazing_height_m = 5e4\nmax_channels = 13\n").c_str());
+  STRCMP_EQUAL(
+      "bad.toml:4: key 'visibility.max_channels': must be in [1, 12], got 13",
+      errorOf("[visibility]\n\nearth_grazing_height_m = 5e4\nmax_channels = 13\n").c_str());
   STRCMP_EQUAL("bad.toml:1: key 'orbit': unknown section", errorOf("[orbit]\na = 1\n").c_str());
   STRCMP_EQUAL("bad.toml:2: key 'attitude.misalignment_deg': expected an array of 3 numbers",
                errorOf("[attitude]\nmisalignment_deg = [0.1, 0.2]\n").c_str());
-  STRCMP_EQUAL("bad.toml:2: key 'flight.calibration_mode': must be one of \"known\", \"unknown\", got \"maybe\"",
-               errorOf("[flight]\ncalibration_mode = \"maybe\"\n").c_str());
+  STRCMP_EQUAL(
+      "bad.toml:2: key 'flight.calibration_mode': must be one of \"known\", \"unknown\", got "
+      "\"maybe\"",
+      errorOf("[flight]\ncalibration_mode = \"maybe\"\n").c_str());
   STRCMP_EQUAL("bad.toml:2: key 'multipath.degree': expected an integer",
                errorOf("[multipath]\ndegree = 15.0\n").c_str());
   // A syntax error names its line too.
@@ -76,8 +81,9 @@ TEST(Scenario, AMalformedScenarioGetsItsClearLine) {
 }
 
 TEST(Scenario, TheWrittenScenarioReadsBackToTheSameValues) {
-  Scenario s = parseScenario("[scenario]\nseed = 9\nstep_s = 60\n[attitude]\nmisalignment_deg = [0.1, 0, 0]\n",
-                             "a.toml", ".");
+  Scenario s = parseScenario(
+      "[scenario]\nseed = 9\nstep_s = 60\n[attitude]\nmisalignment_deg = [0.1, 0, 0]\n", "a.toml",
+      ".");
   const std::string text = formatScenario(s);
   const Scenario t = parseScenario(text, "b.toml", ".");
   STRCMP_EQUAL(text.c_str(), formatScenario(t).c_str());

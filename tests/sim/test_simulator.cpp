@@ -15,7 +15,8 @@ namespace {
 const double kLambda = 299792458.0 / 1575.42e6;
 
 Scenario shortScenario(const std::string& extra) {
-  return parseScenario("[scenario]\ncalibration_hours = 1.0\nevaluation_hours = 0.5\n" + extra, "t.toml", ".");
+  return parseScenario("[scenario]\ncalibration_hours = 1.0\nevaluation_hours = 0.5\n" + extra,
+                       "t.toml", ".");
 }
 
 std::string truthText(const Scenario& sc) {
@@ -42,8 +43,9 @@ TEST(Simulator, TwoRunsWithOneSeedAreByteIdenticalAndTwoSeedsDiffer) {
 }
 
 TEST(Simulator, WithoutNoiseAndMultipathTheSingleDifferencesAreTheGeometricTerm) {
-  Simulator sim(shortScenario("[multipath]\nenabled = false\n[noise]\nenabled = false\n"
-                              "[attitude]\nquaternion = [0.9238795325112867, 0.0, 0.3826834323650898, 0.0]\n"));
+  Simulator sim(shortScenario(
+      "[multipath]\nenabled = false\n[noise]\nenabled = false\n"
+      "[attitude]\nquaternion = [0.9238795325112867, 0.0, 0.3826834323650898, 0.0]\n"));
   int rows = 0;
   for (int k = 0; k < sim.epochCount(); ++k) {
     const EpochTruth ep = sim.next();
@@ -73,7 +75,8 @@ TEST(Simulator, ChannelsAreAboveTheMaskInTheTrueAntennaFrameHighestFirst) {
       const double a = 10.0 / 60.0 * M_PI / 180.0;
       DOUBLES_EQUAL(c.body.y(), c.antenna.y(), 1e-15);
       DOUBLES_EQUAL(std::cos(a) * c.body.x() - std::sin(a) * c.body.z(), c.antenna.x(), 1e-15);
-      if (i > 0) CHECK_TRUE(ep.channels[i - 1].elevation >= c.elevation);
+      if (i > 0)
+        CHECK_TRUE(ep.channels[i - 1].elevation >= c.elevation);
     }
   }
 }

@@ -12,7 +12,8 @@ using namespace gpsatt::sim;
 namespace {
 
 constexpr double kMu = 3.986005e14;
-const Eigen::Vector3d kUser(7.0e6, 0.0, 0.0);  // held still; antenna boresight along the zenith (+x)
+const Eigen::Vector3d kUser(7.0e6, 0.0,
+                            0.0);  // held still; antenna boresight along the zenith (+x)
 
 // Body -> antenna: z along inertial +x (the zenith), x along inertial y.
 Eigen::Vector3d toAntenna(const Eigen::Vector3d& inertial) {
@@ -78,7 +79,8 @@ TEST(Visibility, TheEarthOccultsARayGrazingBelowTheConfiguredHeight) {
   CHECK_TRUE(earthOccults(a49, b49, re + 50000.0));
   CHECK_FALSE(earthOccults(a51, b51, re + 50000.0));
   // A segment that stops before its closest approach is clear.
-  CHECK_FALSE(earthOccults(Eigen::Vector3d(r, 0.0, 0.0), Eigen::Vector3d(2.0 * r, 0.0, 0.0), re + 50000.0));
+  CHECK_FALSE(
+      earthOccults(Eigen::Vector3d(r, 0.0, 0.0), Eigen::Vector3d(2.0 * r, 0.0, 0.0), re + 50000.0));
 }
 
 TEST(Visibility, ChannelsAreTheHighestTwelveAboveTheMask) {
