@@ -1,0 +1,1 @@
+gpsatt_add_test(scheduler SOURCES test_scheduler.cpp)
