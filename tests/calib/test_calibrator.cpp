@@ -138,6 +138,18 @@ TEST_GROUP(Calibrator) {
   }
 };
 
+TEST(Calibrator, AFreshStaticCalibratorIsAllZeroBytesSoItLivesInBss) {
+  // A single non-zero default would move the whole 190 KB object (normal
+  // matrix included) from .bss to .data, and so into flash as well.
+  static Calibrator fresh;
+  const unsigned char* bytes = reinterpret_cast<const unsigned char*>(&fresh);
+  std::size_t nonzero = 0;
+  for (std::size_t i = 0; i < sizeof(Calibrator); ++i) {
+    nonzero += bytes[i] != 0 ? 1U : 0U;
+  }
+  UNSIGNED_LONGS_EQUAL(0, nonzero);
+}
+
 TEST(Calibrator, RefusesBadParametersAndWorkBeforeConfiguration) {
   static Calibrator fresh;
   CHECK_FALSE(fresh.configured());
