@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
       const std::string v = argv[++i];
       (a == "--scenario" ? scenario_path : a == "--out" ? out_dir : link) = v;
     } else if (a == "--help" || a == "-h") {
-      usage("help");
+      std::printf("usage: gpsatt-sim --scenario FILE --out DIR [--link SPEC]\n");
       return 0;
     } else {
       return usage(("unknown or incomplete argument '" + a + "'").c_str());

@@ -55,7 +55,7 @@ TEST(Scenario, EveryScenarioFileInConfigLoadsAndBuildsASimulator) {
     }
     STRCMP_EQUAL("", err.c_str());
   }
-  LONGS_EQUAL(9, files);
+  CHECK_TRUE(files >= 9);  // the nine, and any added later
 }
 
 TEST(Scenario, AMalformedScenarioGetsItsClearLine) {
