@@ -293,13 +293,11 @@ def by_nsv(out, rep):
     if tx:
         ax.plot(tx, [th[str(k)] for k in tx], "D", mfc="none", color=C_AFTER, ms=9,
                 label="thesis after: mean (read off its plot)")
-    for x, c in zip(n, cnt):
-        ax.annotate("%d ep." % c, (x, 0), textcoords="offset points", xytext=(0, 4), ha="center", fontsize=8,
-                    color="0.35")
-    ax.set_xlabel("number of GPS satellites used in the attitude solution")
+    ax.set_xlabel("number of GPS satellites used in the attitude solution (epochs in the bin)")
     ax.set_ylabel("attitude error [arcmin]")
     if rows:
         ax.set_xticks(n)
+        ax.set_xticklabels(["%d\n(%d ep.)" % (x, c) for x, c in zip(n, cnt)])  # epochs in each bin
     ax.set_ylim(0, ax.get_ylim()[1] * 1.35)  # head-room for the legend
     ax.grid(alpha=0.3)
     ax.legend(fontsize=9, loc="upper center", ncol=2, framealpha=0.9)
