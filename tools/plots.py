@@ -90,6 +90,11 @@ def fov_frame(ax, title):
     ax.grid(alpha=0.25)
 
 
+def legend(ax, **kw):
+    if ax.get_legend_handles_labels()[0]:  # nothing drawn: no empty legend (and no matplotlib warning)
+        ax.legend(**kw)
+
+
 def no_data(ax, text):
     ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", fontsize=12, color="0.35")
 
@@ -218,7 +223,7 @@ def sky_plot(out, truth, rep):
         ep = np.unique(truth["t_s"][m].astype(float)).size
         ax.set_title("%s: %d LOS over %d epochs\n(radius: elevation above the antenna plane, deg)"
                      % (title, int(m.sum()), ep), fontsize=10)
-        ax.legend(loc="lower left", fontsize=8, bbox_to_anchor=(-0.12, -0.1))
+        legend(ax, loc="lower left", fontsize=8, bbox_to_anchor=(-0.12, -0.1))
     cb = fig.colorbar(sc, ax=axes, shrink=0.7)
     cb.set_label("PRN")
     fig.suptitle("%s: sky of the GPS satellites in the antenna frame (true body LOS)" % rep.get("scenario", "?"),
@@ -265,7 +270,7 @@ def cdf_plot(out, fname, title, xlabel, before, after, rep, rep_key, prob, thesi
     ax.set_ylim(0, 1.02)
     ax.set_xlim(left=0)
     ax.grid(alpha=0.3)
-    ax.legend(loc="lower right" if after is not None else "center right", fontsize=9)
+    legend(ax, loc="lower right" if after is not None else "center right", fontsize=9)
     ax.set_title("%s: %s" % (rep.get("scenario", "?"), title), fontsize=11)
     fig.savefig(os.path.join(out, fname), dpi=100)
     plt.close(fig)
@@ -300,7 +305,7 @@ def by_nsv(out, rep):
         ax.set_xticklabels(["%d\n(%d ep.)" % (x, c) for x, c in zip(n, cnt)])  # epochs in each bin
     ax.set_ylim(0, ax.get_ylim()[1] * 1.35)  # head-room for the legend
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=9, loc="upper center", ncol=2, framealpha=0.9)
+    legend(ax, fontsize=9, loc="upper center", ncol=2, framealpha=0.9)
     ax.set_title("%s: attitude error by number of satellites (evaluation phase)" % rep.get("scenario", "?"),
                  fontsize=11)
     fig.savefig(os.path.join(out, "attitude_error_by_nsv.png"), dpi=100)
@@ -325,7 +330,7 @@ def over_time(out, ep, rep):
     ax.set_ylim(0, ax.get_ylim()[1] * 1.2)  # head-room for the legend
     ax.set_xlim(0, max(12.0, float(h.max()) if h.size else 12.0))
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=9, loc="upper center", ncol=2, framealpha=0.9)
+    legend(ax, fontsize=9, loc="upper center", ncol=2, framealpha=0.9)
     ax.set_title("%s: attitude error over the evaluation phase (%d epochs compared)"
                  % (rep.get("scenario", "?"), int(sel.sum())), fontsize=11)
     fig.savefig(os.path.join(out, "attitude_error_time.png"), dpi=100)

@@ -38,6 +38,10 @@ int main(int argc, char** argv) {
     write_file(dir + "/eval_los.csv", gpsatt::eval::los_samples_csv(report));
     write_file(dir + "/eval_epochs.csv", gpsatt::eval::epoch_samples_csv(report));
     std::fputs(gpsatt::eval::summary_table(report).c_str(), stdout);
+    if (report.evaluation_epochs == 0) {
+      std::fprintf(stderr, "gpsatt-eval: warning: %s: no evaluation-phase epoch has telemetry; every figure is null\n",
+                   dir.c_str());
+    }
     std::fprintf(stderr, "gpsatt-eval: %s: %zu evaluation epochs, %zu calibrated; wrote %s/report.json\n",
                  report.scenario.name.c_str(), report.evaluation_epochs, report.calibrated_epochs, dir.c_str());
     return 0;
