@@ -196,6 +196,29 @@ struct SumOnly {
   }
 };
 
+// SumOnly with x of order 1e8: J^T J is about 1.5e17 [[1, 1], [1, 1]], and
+// a damping below its diagonal's rounding step (32) leaves a zero or
+// negative second pivot, so the first factorisations fail.
+struct LargeSumOnly {
+  static constexpr std::size_t kResiduals = 1;
+  static constexpr std::size_t kMaxSamples = 8;
+  std::size_t parameter_count() const { return 2; }
+  std::size_t sample_count() const { return 8; }
+  bool is_validation(std::size_t) const { return false; }
+  static double x(std::size_t i) { return 1e8 * (0.5 * static_cast<double>(i) - 1.0); }
+  Status residuals(std::size_t i, const double* p, double* r) const {
+    r[0] = (p[0] + p[1]) * x(i) - 3.0 * x(i);
+    return Status::Ok;
+  }
+  Status residuals_and_jacobian(std::size_t i, const double* p, double* r, double* rows,
+                                std::size_t) const {
+    (void)residuals(i, p, r);  // always Ok
+    rows[0] = x(i);
+    rows[1] = x(i);
+    return Status::Ok;
+  }
+};
+
 // y = a + b x, linear: the gain ratio of every step is 1.
 struct Line {
   static constexpr std::size_t kResiduals = 1;
@@ -317,6 +340,32 @@ TEST(LevenbergMarquardt, SolvesARankDeficientProblemWithoutFailing) {
   // rounding amplified by cond(J^T J + mu I), about 1e7 at the last step.
   DOUBLES_EQUAL(0.0, lm.parameters()[0] - lm.parameters()[1], 1e-9);
   UNSIGNED_LONGS_EQUAL(0, lm.non_finite_trials());
+}
+
+TEST(LevenbergMarquardt, AFailedFactorisationRaisesTheDampingInsteadOfFailing) {
+  static LargeSumOnly model;
+  static LevenbergMarquardt<LargeSumOnly, 2> lm;
+  const double start[2] = {0.0, 0.0};
+  CHECK(lm.start(&model, start, settings_with(100, 1e-12)) == Status::Ok);
+  const LmState end = lm.step(100);
+  CHECK(lm.factor_failures() > 0);
+  CHECK(end == LmState::LossGoal || end == LmState::GradientMin);
+  CHECK(std::isfinite(lm.parameters()[0]) && std::isfinite(lm.parameters()[1]));
+  DOUBLES_EQUAL(3.0, lm.parameters()[0] + lm.parameters()[1], 1e-9);
+}
+
+TEST(LevenbergMarquardt, StopsOnASmallGradientWithTheParametersItHad) {
+  static ExponentialFit model;
+  static LevenbergMarquardt<ExponentialFit, 2> lm;
+  const double start[2] = {1.0, 0.0};
+  LmSettings s = settings_with(100);
+  s.gradient_min = 1e6;  // above the starting gradient
+  CHECK(lm.start(&model, start, s) == Status::Ok);
+  CHECK(lm.step(1) == LmState::GradientMin);
+  CHECK(lm.gradient_norm() > 0.0 && lm.gradient_norm() <= 1e6);
+  UNSIGNED_LONGS_EQUAL(0, lm.iterations());
+  DOUBLES_EQUAL(1.0, lm.parameters()[0], 0.0);
+  DOUBLES_EQUAL(0.0, lm.parameters()[1], 0.0);
 }
 
 TEST(LevenbergMarquardt, TrainlmDampingIsTenthOnSuccessAndTenfoldOnFailure) {
