@@ -1,0 +1,69 @@
+// gpsatt-tm TM_FILE --out DIR [--epoch-week W] [--epoch-tow S]
+// Decodes a telemetry file into attitude.csv, los.csv, calibration.csv,
+// events.csv (and health.csv) in DIR. t_s is GPS seconds since the epoch
+// (default week 1134, 0 s: the thesis scenario's start; tools/gpsatt passes
+// the scenario's start_gps_week / start_gps_seconds).
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
+#include "tools/tm/tm_csv.hpp"
+
+namespace {
+
+int usage(const std::string& why) {
+  std::cerr << "gpsatt-tm: error: " << why << "\n"
+            << "usage: gpsatt-tm TM_FILE --out DIR [--epoch-week W] [--epoch-tow SECONDS]\n";
+  return 2;
+}
+
+bool parse_double(const std::string& s, double* v) {
+  char* end = nullptr;
+  *v = std::strtod(s.c_str(), &end);
+  return !s.empty() && end != nullptr && *end == '\0';
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  gpsatt::tm::TmOptions opt;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    const bool has_value = i + 1 < argc;
+    if (a == "--out" && has_value) {
+      opt.out_dir = argv[++i];
+    } else if (a == "--epoch-week" && has_value) {
+      double w = 0;
+      if (!parse_double(argv[++i], &w) || w < 0 || w > 65535 || w != static_cast<double>(static_cast<int>(w))) {
+        return usage("--epoch-week must be a whole GPS week 0..65535");
+      }
+      opt.epoch_week = static_cast<std::uint16_t>(w);
+    } else if (a == "--epoch-tow" && has_value) {
+      if (!parse_double(argv[++i], &opt.epoch_tow_s) || !(opt.epoch_tow_s >= 0 && opt.epoch_tow_s < 604800)) {
+        return usage("--epoch-tow must be seconds of week in [0, 604800)");
+      }
+    } else if (a == "-h" || a == "--help") {
+      usage("help");
+      return 0;
+    } else if (!a.empty() && a[0] == '-') {
+      return usage("unknown or incomplete option '" + a + "'");
+    } else if (opt.input.empty()) {
+      opt.input = a;
+    } else {
+      return usage("more than one telemetry file ('" + a + "')");
+    }
+  }
+  if (opt.input.empty()) {
+    return usage("no telemetry file");
+  }
+  if (opt.out_dir.empty()) {
+    return usage("no --out DIR");
+  }
+  gpsatt::tm::TmSummary summary;
+  std::string error;
+  const int rc = gpsatt::tm::decode_telemetry_file(opt, std::cout, &summary, &error);
+  if (rc != 0) {
+    std::cerr << "gpsatt-tm: error: " << error << "\n";
+  }
+  return rc;
+}
