@@ -96,7 +96,8 @@ def legend(ax, **kw):
 
 
 def no_data(ax, text):
-    ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", fontsize=12, color="0.35")
+    ax.text(0.5, 0.5, text, transform=ax.transAxes, ha="center", va="center", fontsize=12, color="0.35",
+            bbox=dict(facecolor="white", edgecolor="0.6", boxstyle="round"))
 
 
 def cell_means(tx, ty, v, edges, min_count=2):
@@ -145,7 +146,7 @@ def los_distortion_map(out, los, rep):
             cb = fig.colorbar(pc, ax=ax, shrink=0.85, extend="both")
             cb.set_label("mean (u_hat - u_true)_%s in the cell [arcmin]" % comp)
     fig.suptitle("%s: LOS distortion over the field of view, evaluation phase (%d LOS, dots; cells of 0.2 with "
-                 ">= 2 LOS;\ndashed: %g deg mask; same colour scale before and after)"
+                 "at least 2 LOS (grey: none);\ndashed: %g deg mask; same colour scale before and after)"
                  % (rep.get("scenario", "?"), int(sel.sum()), MASK_DEG), fontsize=11)
     fig.savefig(os.path.join(out, "los_distortion_map.png"), dpi=100)
     plt.close(fig)
