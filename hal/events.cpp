@@ -38,6 +38,10 @@ const char* event_text(std::uint16_t id) {
       return "link error";
     case EventId::FrameOverrun:
       return "frame overrun";
+    case EventId::EpochsMissing:
+      return "measurement epochs missing";
+    case EventId::NavigationMissing:
+      return "no fresh receiver position: epoch not processed";
   }
   return "unknown";
 }

@@ -24,7 +24,9 @@ enum class EventId : std::uint16_t {
   EphemerisMissing = 14,       // arg0 = PRN
   ParametersInvalid = 15,      // arg0 = parameter index
   LinkError = 16,              // arg0 = HalStatus
-  FrameOverrun = 17,           // arg0 = task index
+  FrameOverrun = 17,           // arg0 = frame execution time, us
+  EpochsMissing = 18,          // arg0 = epochs missing in the gap before this one
+  NavigationMissing = 19,      // arg0 = age of the last receiver position, s
 };
 
 // The event's fixed text ("unknown" for an id not in the table).

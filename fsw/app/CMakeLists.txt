@@ -12,6 +12,8 @@
 # Whatever main() references is in the image (the link drops unreferenced
 # sections), so the footprint grows as main() constructs and steps more of
 # the flight module; an image-only source file goes into gpsatt_app_image.
+target_sources(gpsatt_fsw PRIVATE params.cpp flight_module.cpp)
+
 if(COMMAND gpsatt_target_flight_image)
   add_library(gpsatt_app_image STATIC target_main.cpp)
   gpsatt_flight_code(gpsatt_app_image)
@@ -20,4 +22,17 @@ if(COMMAND gpsatt_target_flight_image)
   add_executable(gpsatt_flight_image)
   target_link_libraries(gpsatt_flight_image PRIVATE gpsatt_app_image)
   gpsatt_target_flight_image(gpsatt_flight_image)
+endif()
+
+# The host driver, gpsatt-fsw (host code: it opens the links and reads the
+# parameter file; the module it steps is the flight library's).
+if(GPSATT_HOST_PROGRAMS)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(TOMLPP REQUIRED IMPORTED_TARGET tomlplusplus)
+  add_library(gpsatt_fsw_host STATIC host/params_file.cpp)
+  gpsatt_host_code(gpsatt_fsw_host)
+  target_link_libraries(gpsatt_fsw_host PUBLIC gpsatt_fsw PkgConfig::TOMLPP)
+  add_executable(gpsatt-fsw host/gpsatt_fsw_main.cpp)
+  gpsatt_host_code(gpsatt-fsw)
+  target_link_libraries(gpsatt-fsw PRIVATE gpsatt_fsw_host gpsatt_hal_host)
 endif()

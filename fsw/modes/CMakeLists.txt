@@ -1,1 +1,1 @@
-target_sources(gpsatt_fsw PRIVATE mode_machine.cpp)
+target_sources(gpsatt_fsw PRIVATE mode_machine.cpp calibration_controller.cpp)

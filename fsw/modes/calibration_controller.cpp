@@ -1,0 +1,310 @@
+#include "fsw/modes/calibration_controller.hpp"
+
+#include <cmath>
+
+namespace gpsatt::modes {
+
+namespace {
+
+bool finite_in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+
+double angle_between(const Quat& a, const Quat& b) {
+  return a.angularDistance(b);
+}
+
+}  // namespace
+
+Status validate_controller_params(const ControllerParams& p) {
+  if (p.source != AttitudeSource::Known && p.source != AttitudeSource::Unknown) {
+    return Status::InvalidArgument;
+  }
+  if (p.window_epochs < 1 || p.window_epochs > cap::kWindowEpochs) {
+    return Status::InvalidArgument;
+  }
+  if (p.lm_iterations_per_frame < 1 || p.max_outer_iterations < 1 ||
+      p.max_outer_iterations > 100) {
+    return Status::InvalidArgument;
+  }
+  if (!finite_in(p.outer_attitude_tolerance_rad, 0.0, 0.1) ||
+      !finite_in(p.outer_loss_tolerance, 0.0, 1.0)) {
+    return Status::InvalidArgument;
+  }
+  if (p.min_channels < 2 || p.min_channels > cap::kMaxChannels) {
+    return Status::InvalidArgument;
+  }
+  return calib::validate_calibrator_params(p.calibrator);
+}
+
+// ----------------------------------------------------------------- window view
+
+std::size_t CalibrationController::WindowView::size() const {
+  return buffer_ == nullptr ? 0 : buffer_->size() * cap::kMaxChannels;
+}
+
+Status CalibrationController::WindowView::sample(std::size_t i, calib::WindowSample* out) const {
+  if (buffer_ == nullptr || out == nullptr) {
+    return Status::NotReady;
+  }
+  const std::size_t e = i / cap::kMaxChannels;
+  const std::size_t c = i % cap::kMaxChannels;
+  if (e >= buffer_->size()) {
+    return Status::OutOfRange;
+  }
+  if (c >= buffer_->epoch(e).n_entries) {
+    return Status::Empty;  // this epoch saw fewer channels
+  }
+  const phase_buffer::Entry& entry = buffer_->entry(e, c);
+  out->measured = phase_buffer::raw_los(entry);
+  out->reference = phase_buffer::reference_los(entry);
+  out->epoch = e;
+  return Status::Ok;
+}
+
+// ----------------------------------------------------------------- lifecycle
+
+Status CalibrationController::configure(const ControllerParams& p) {
+  if (validate_controller_params(p) != Status::Ok) {
+    return Status::InvalidArgument;
+  }
+  if (calibrator_.configure(p.calibrator) != Status::Ok) {
+    return Status::InvalidArgument;
+  }
+  params_ = p;
+  configured_ = true;
+  view_.attach(&window_);
+  window_.set_policy(phase_buffer::FullPolicy::Refuse);
+  machine_.init();
+  restart();
+  return Status::Ok;
+}
+
+void CalibrationController::restart() {
+  calibrator_.abort_training();
+  calibrator_.clear_epoch_attitudes();
+  window_.clear();
+  machine_.restart();
+  attitude_ok_.fill(false);
+  previous_loss_ = 0.0;
+  lm_base_ = 0;
+  report_ = ControllerReport{};  // the calibrator keeps its active network through a restart
+}
+
+Status CalibrationController::set_source(AttitudeSource s) {
+  if (s != AttitudeSource::Known && s != AttitudeSource::Unknown) {
+    return Status::InvalidArgument;
+  }
+  params_.source = s;
+  restart();
+  return Status::Ok;
+}
+
+Status CalibrationController::set_hidden_units(std::size_t h) {
+  ControllerParams p = params_;
+  p.calibrator.hidden_units = h;
+  if (validate_controller_params(p) != Status::Ok) {
+    return Status::InvalidArgument;
+  }
+  // A new network size: the calibrator starts from the identity again.
+  return configure(p);
+}
+
+Status CalibrationController::correct(const Vec3& raw, Vec3* cal) {
+  return calibrator_.correct(raw, cal);
+}
+
+// ----------------------------------------------------------------- frames
+
+void CalibrationController::run_frame(const EpochObservation& obs, FrameOutcome* out) {
+  GPSATT_ASSERT(out != nullptr);
+  *out = FrameOutcome{};
+  if (!configured_) {
+    return;
+  }
+  switch (machine_.mode()) {
+    case Mode::Collect:
+      collect(obs, out);
+      break;
+    case Mode::Train:
+      train(out);
+      break;
+    case Mode::Correct:
+      break;
+  }
+  report_.mode = machine_.mode();
+  report_.window_epochs = static_cast<std::uint16_t>(window_.size());
+}
+
+void CalibrationController::collect(const EpochObservation& obs, FrameOutcome* out) {
+  if (obs.n >= params_.min_channels && window_.size() < params_.window_epochs) {
+    const Quat* ref = obs.has_reference ? &obs.reference : nullptr;
+    if (window_.begin_epoch(obs.t_s, ref) == Status::Ok) {
+      for (std::size_t c = 0; c < obs.n && c < cap::kMaxChannels; ++c) {
+        const ObservedChannel& ch = obs.channels[c];
+        (void)window_.add_entry(ch.prn, ch.sd_cycles, ch.ref, ch.raw);  // refusals are counted
+      }
+    }
+  }
+  if (window_.size() >= params_.window_epochs) {
+    out->window_full = true;
+    if (machine_.window_full() == Status::Ok) {
+      report_.outer_iteration = 0;
+      report_.lm_iterations = 0;
+      lm_base_ = 0;
+      if (start_training(false, out) != Status::Ok) {
+        finish(false, out);
+        return;
+      }
+      train(out);  // the first iterations in this same frame
+    }
+  }
+}
+
+Status CalibrationController::start_training(bool warm, FrameOutcome* out) {
+  calibrator_.clear_epoch_attitudes();
+  if (params_.source == AttitudeSource::Known) {
+    for (std::size_t i = 0; i < window_.size(); ++i) {
+      Quat q;
+      if (phase_buffer::attitude_reference(window_.epoch(i), &q)) {
+        (void)calibrator_.set_epoch_attitude(i, q);  // a bad one leaves the epoch out
+      }
+    }
+  } else {
+    estimate_attitudes();
+    for (std::size_t i = 0; i < window_.size(); ++i) {
+      if (attitude_ok_[i]) {
+        (void)calibrator_.set_epoch_attitude(i, attitudes_[i]);  // as above
+      }
+    }
+  }
+  ++report_.outer_iteration;
+  out->outer_iteration_started = true;
+  const Status s = calibrator_.begin_training(&view_, warm);
+  if (s == Status::Ok) {
+    out->training_started = true;
+    out->training_samples = calibrator_.report().samples_used;
+  } else {
+    out->rejection = calibrator_.report().last_rejection;
+  }
+  return s;
+}
+
+void CalibrationController::estimate_attitudes() {
+  // Per epoch: Wahba on the current LOS (corrected by the active network).
+  std::array<attitude::LosPair, cap::kMaxChannels> pairs{};
+  for (std::size_t i = 0; i < window_.size(); ++i) {
+    const phase_buffer::Epoch& e = window_.epoch(i);
+    std::size_t n = 0;
+    for (std::size_t c = 0; c < e.n_entries && c < cap::kMaxChannels; ++c) {
+      const phase_buffer::Entry& entry = window_.entry(i, c);
+      Vec3 body;
+      if (calibrator_.correct(phase_buffer::raw_los(entry), &body) != Status::Ok) {
+        continue;
+      }
+      pairs[n].body = body.normalized();
+      pairs[n].ref = phase_buffer::reference_los(entry);
+      pairs[n].weight = 1.0;
+      ++n;
+    }
+    attitude::AttitudeSolution sol;
+    attitude_ok_[i] = n >= params_.min_channels &&
+                      attitude::solve_wahba(pairs.data(), n, 0.0, &sol) == Status::Ok;
+    if (attitude_ok_[i]) {
+      attitudes_[i] = sol.q;
+    }
+  }
+  // Gauge: remove the mean misalignment (eq. 5.4) of the targets A s
+  // relative to the raw LOS, the rotation GPS LOS alone cannot observe.
+  Mat3 m = Mat3::Zero();
+  Vec3 b = Vec3::Zero();
+  for (std::size_t i = 0; i < window_.size(); ++i) {
+    if (!attitude_ok_[i]) {
+      continue;
+    }
+    const Mat3 a = attitudes_[i].toRotationMatrix();
+    const phase_buffer::Epoch& e = window_.epoch(i);
+    for (std::size_t c = 0; c < e.n_entries && c < cap::kMaxChannels; ++c) {
+      const phase_buffer::Entry& entry = window_.entry(i, c);
+      const Vec3 u = phase_buffer::raw_los(entry);
+      const Vec3 t = a * phase_buffer::reference_los(entry);
+      m += Mat3::Identity() - u * u.transpose();
+      b += u.cross(t - u);
+    }
+  }
+  Vec3 delta = Vec3::Zero();
+  const double det = m.determinant();
+  if (std::isfinite(det) && det > 1e-12 * m.trace() * m.trace() * m.trace()) {
+    delta = m.inverse() * b;  // 3x3 by cofactors: no heap
+  }
+  const double angle = delta.norm();
+  report_.gauge_rotation_rad = angle;
+  if (std::isfinite(angle) && angle > 0.0) {
+    const Quat fix(Eigen::AngleAxis<double>(-angle, delta / angle));
+    for (std::size_t i = 0; i < window_.size(); ++i) {
+      if (attitude_ok_[i]) {
+        attitudes_[i] = (fix * attitudes_[i]).normalized();
+      }
+    }
+  }
+}
+
+void CalibrationController::train(FrameOutcome* out) {
+  ++report_.frames_training;
+  const calib::TrainingProgress p = calibrator_.train(params_.lm_iterations_per_frame);
+  const calib::CalibratorReport& r = calibrator_.report();
+  report_.loss = r.training_mse;
+  report_.validation_loss = r.validation_mse;
+  report_.mu = calibrator_.solver().mu();
+  report_.lm_iterations = static_cast<std::uint32_t>(lm_base_ + r.iterations);
+  if (p == calib::TrainingProgress::Running || p == calib::TrainingProgress::Idle) {
+    return;
+  }
+  lm_base_ += static_cast<std::uint32_t>(r.iterations);
+  if (p == calib::TrainingProgress::Rejected) {
+    out->rejection = r.last_rejection;
+    // A later outer iteration that does not improve keeps the earlier network.
+    finish(r.active && params_.source == AttitudeSource::Unknown && report_.outer_iteration > 1,
+           out);
+    return;
+  }
+  out->network_activated = true;
+  if (params_.source == AttitudeSource::Known) {
+    finish(true, out);
+    return;
+  }
+  // Unknown mode: attitudes again with the new network; converged when they
+  // and the loss stop changing.
+  const std::array<Quat, cap::kWindowEpochs> before = attitudes_;
+  const std::array<bool, cap::kWindowEpochs> before_ok = attitude_ok_;
+  const double loss = r.training_mse;
+  const Status s = start_training(true, out);
+  double change = 0.0;
+  for (std::size_t i = 0; i < window_.size(); ++i) {
+    if (before_ok[i] && attitude_ok_[i]) {
+      const double d = angle_between(before[i], attitudes_[i]);
+      change = d > change ? d : change;
+    }
+  }
+  report_.last_attitude_change_rad = change;
+  const double rel = previous_loss_ > 0.0 ? std::fabs(loss - previous_loss_) / previous_loss_ : 1.0;
+  previous_loss_ = loss;
+  const bool settled = change <= params_.outer_attitude_tolerance_rad &&
+                       rel <= params_.outer_loss_tolerance;
+  if (s != Status::Ok || settled || report_.outer_iteration > params_.max_outer_iterations) {
+    calibrator_.abort_training();
+    --report_.outer_iteration;  // the one just started does not count
+    finish(true, out);
+  }
+}
+
+void CalibrationController::finish(bool success, FrameOutcome* out) {
+  calibrator_.abort_training();
+  (void)machine_.training_finished(success ? Training::Succeeded : Training::Failed);  // in TRAIN
+  if (success) {
+    out->converged = true;
+  } else {
+    out->training_failed = true;
+    window_.clear();  // COLLECT a fresh window
+  }
+}
+
+}  // namespace gpsatt::modes
