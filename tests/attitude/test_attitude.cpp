@@ -79,11 +79,17 @@ Vec3 perturb(const Vec3& u, double sigma, Rng& rng) {
   return (u + sigma * (rng.gaussian() * e1 + rng.gaussian() * e2)).normalized();
 }
 
+// File scope, not a fixture member: AttitudeSolution holds a 16-byte aligned
+// quaternion on the Cortex-M7, and CppUTest allocates fixtures with its own
+// operator new, which knows no over-aligned types.
+AttitudeSolution g_sol;
+
 }  // namespace
 
 TEST_GROUP(Attitude) {
   std::array<LosPair, kN + 1> pairs{};
-  AttitudeSolution sol;
+  AttitudeSolution& sol = g_sol;
+  void setup() override { sol = AttitudeSolution{}; }
 };
 
 TEST(Attitude, NoiseFreeLosGiveTheTrueAttitudeAndZeroLoss) {

@@ -41,12 +41,21 @@ PerBaseline exact_sd(const ArrayParams& p, const Vec3& u) {
   return sd;
 }
 
+// File scope, not fixture members: LosGeometry holds 16-byte aligned Eigen
+// matrices on the Cortex-M7, and CppUTest allocates fixtures with its own
+// operator new, which knows no over-aligned types.
+ArrayParams g_params;
+LosGeometry g_geometry;
+
 }  // namespace
 
 TEST_GROUP(Los) {
-  ArrayParams params = square_array();
-  LosGeometry geometry;
-  void setup() override { CHECK(gpsatt::los::make_geometry(params, &geometry) == Status::Ok); }
+  ArrayParams& params = g_params;
+  LosGeometry& geometry = g_geometry;
+  void setup() override {
+    params = square_array();
+    CHECK(gpsatt::los::make_geometry(params, &geometry) == Status::Ok);
+  }
 };
 
 TEST(Los, RecoversTheLosFromExactSingleDifferencesTo1e12) {
