@@ -321,6 +321,10 @@ def over_time(out, ep, rep):
     fig, ax = plt.subplots(figsize=(10, 5), constrained_layout=True)
     m = sel & np.isfinite(ep["att_err_raw_arcmin"])
     ax.plot(h[m], ep["att_err_raw_arcmin"][m], ".-", color=C_BEFORE, lw=0.8, ms=4, label="before (raw)")
+    o = ~sel & np.isfinite(ep["att_err_raw_arcmin"])
+    if rep.get("calibrated") and o.any():  # epochs left out of the comparison (no calibrated solution yet)
+        ax.plot(h[o], ep["att_err_raw_arcmin"][o], "x", color="0.55", ms=4,
+                label="raw, not compared (no calibrated solution)")
     if rep.get("calibrated"):
         m = sel & np.isfinite(ep["att_err_cal_arcmin"])
         ax.plot(h[m], ep["att_err_cal_arcmin"][m], ".-", color=C_AFTER, lw=0.8, ms=4, label="after (calibrated)")
