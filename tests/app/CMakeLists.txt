@@ -1,0 +1,19 @@
+# The app unit: the FlightModule's unit tests (flight, every target) and the
+# end-to-end chain checks (host: simulator -> pipe -> gpsatt-fsw -> gpsatt-tm).
+gpsatt_add_test(app SOURCES test_params.cpp test_flight_module.cpp)
+
+if(GPSATT_HOST_PROGRAMS)
+  foreach(check exact noise)
+    if(check STREQUAL "exact")
+      set(mode exact)
+    else()
+      set(mode crb)
+    endif()
+    add_test(NAME chain_${check}
+      COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_chain.sh ${CMAKE_BINARY_DIR}/bin
+              ${CMAKE_CURRENT_SOURCE_DIR}/chain-${check}.toml
+              ${CMAKE_CURRENT_SOURCE_DIR}/chain-params.toml
+              ${CMAKE_CURRENT_BINARY_DIR}/chain-${check} ${mode})
+    set_tests_properties(chain_${check} PROPERTIES LABELS "integration;host" TIMEOUT 600)
+  endforeach()
+endif()

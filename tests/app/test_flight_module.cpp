@@ -1,0 +1,195 @@
+#include "fsw/app/flight_module.hpp"
+#include "hal/codec.hpp"
+
+#include <array>
+#include <cstring>
+
+#include "CppUTest/TestHarness.h"
+
+using gpsatt::Status;
+using gpsatt::app::FlightModule;
+using gpsatt::app::Params;
+using gpsatt::app::ParamField;
+namespace hal = gpsatt::hal;
+
+namespace {
+
+// An uplink fed from a byte buffer in chunks, and a telemetry sink.
+class BufferLink final : public hal::Link {
+ public:
+  hal::IoResult read(std::uint8_t* buf, std::size_t cap) override {
+    if (pos == size) {
+      return {hal::HalStatus::EndOfStream, 0};
+    }
+    std::size_t n = size - pos < cap ? size - pos : cap;
+    n = n < chunk ? n : chunk;
+    std::memcpy(buf, bytes.data() + pos, n);
+    pos += n;
+    return {hal::HalStatus::Ok, n};
+  }
+  hal::IoResult write(const std::uint8_t* buf, std::size_t n) override {
+    if (size + n > bytes.size()) {
+      return {hal::HalStatus::IoError, 0};
+    }
+    std::memcpy(bytes.data() + size, buf, n);
+    size += n;
+    return {hal::HalStatus::Ok, n};
+  }
+  template <typename P>
+  void put(const P& p) {
+    const hal::EncodeResult r = hal::encode(p, seq++, bytes.data() + size, bytes.size() - size);
+    CHECK_TRUE(r.ok());
+    size += r.size;
+  }
+  void put_raw(const std::uint8_t* b, std::size_t n) {
+    std::memcpy(bytes.data() + size, b, n);
+    size += n;
+  }
+  std::array<std::uint8_t, 16384> bytes{};
+  std::size_t size = 0;
+  std::size_t pos = 0;
+  std::size_t chunk = 97;  // an odd chunk size: packets straddle reads
+  std::uint16_t seq = 0;
+};
+
+FlightModule g_module;  // static storage: the module is large
+BufferLink g_up;
+BufferLink g_down;
+
+hal::GpsTime at(std::uint64_t seconds) { return {1134, seconds * 1000000000ULL}; }
+
+void run_to_end() {
+  for (int i = 0; i < 1000; ++i) {
+    const gpsatt::app::StepResult r = g_module.step();
+    if (r.end_of_stream) {
+      (void)g_module.finish();
+      return;
+    }
+  }
+  FAIL("the uplink never ended");
+}
+
+hal::Measurement measurement(std::uint64_t t, std::uint8_t flags) {
+  hal::Measurement m;
+  m.time = at(t);
+  m.n_channels = 2;
+  for (std::uint8_t c = 0; c < 2; ++c) {
+    m.channels[c].prn = static_cast<std::uint8_t>(c + 1);
+    m.channels[c].flags = flags;
+    m.channels[c].cn0_dbhz = {45.0, 45.0, 45.0, 45.0};
+    m.channels[c].sd_cycles = {0.5, 0.5, 1.0};
+  }
+  return m;
+}
+
+}  // namespace
+
+TEST_GROUP(FlightModule) {
+  void setup() override {
+    g_up = BufferLink{};
+    g_down = BufferLink{};
+    ParamField bad = ParamField::None;
+    CHECK(g_module.configure(Params{}, &bad) == Status::Ok);
+    CHECK(g_module.init(&g_up, &g_down, nullptr, nullptr) == Status::Ok);
+  }
+};
+
+TEST(FlightModule, ConfigureRefusesABadTableAndNamesTheField) {
+  Params p;
+  p.hidden_units = 0;
+  ParamField bad = ParamField::None;
+  CHECK(g_module.configure(p, &bad) == Status::InvalidArgument);
+  CHECK(bad == ParamField::HiddenUnits);
+  // The previous table stays.
+  UNSIGNED_LONGS_EQUAL(40, g_module.params().hidden_units);
+}
+
+TEST(FlightModule, MeasurementBeforeTheInertialEpochIsCountedNotSolved) {
+  g_up.put(measurement(0, hal::kChannelTracking | hal::kChannelAmbiguityResolved));
+  run_to_end();
+  UNSIGNED_LONGS_EQUAL(1, g_module.counters().frames);
+  UNSIGNED_LONGS_EQUAL(1, g_module.counters().no_inertial_epoch);
+  UNSIGNED_LONGS_EQUAL(0, g_module.counters().raw_solutions);
+  CHECK_FALSE(g_module.last_frame().raw_valid);
+}
+
+TEST(FlightModule, MeasurementWithoutNavigationIsCounted) {
+  hal::Telecommand tc;
+  tc.time = at(0);
+  tc.opcode = hal::Opcode::SetInertialEpoch;
+  tc.epoch = at(0);
+  g_up.put(tc);
+  g_up.put(measurement(0, hal::kChannelTracking | hal::kChannelAmbiguityResolved));
+  run_to_end();
+  UNSIGNED_LONGS_EQUAL(1, g_module.counters().commands_accepted);
+  UNSIGNED_LONGS_EQUAL(1, g_module.counters().no_navigation);
+}
+
+TEST(FlightModule, GarbageAroundPacketsIsDroppedAndCountedAndThePacketsStillArrive) {
+  const std::uint8_t junk[] = {0xFF, 0x00, 0x13, 0x37, 0x08, 0x10, 0xC0, 0x00, 0x00};
+  g_up.put_raw(junk, sizeof junk);
+  hal::Telecommand tc;
+  tc.time = at(0);
+  tc.opcode = hal::Opcode::SetCalibrationMode;
+  tc.arg = 0;  // known
+  g_up.put(tc);
+  g_up.put_raw(junk, sizeof junk);
+  run_to_end();
+  CHECK(g_module.calibration_mode() == gpsatt::app::CalibrationMode::Known);
+  CHECK(g_module.decoder().bytes_discarded() >= sizeof junk);
+  UNSIGNED_LONGS_EQUAL(1, g_module.counters().commands_accepted);
+}
+
+TEST(FlightModule, UnusableChannelsAreCountedAndGiveNoSolution) {
+  hal::Telecommand tc;
+  tc.time = at(0);
+  tc.opcode = hal::Opcode::SetInertialEpoch;
+  tc.epoch = at(0);
+  g_up.put(tc);
+  hal::Navigation nav;
+  nav.time = at(0);
+  nav.valid = hal::kNavPositionValid | hal::kNavVelocityValid;
+  nav.position_m = {7.0e6, 0.0, 0.0};
+  g_up.put(nav);
+  g_up.put(measurement(0, hal::kChannelTracking));  // ambiguities not resolved
+  run_to_end();
+  UNSIGNED_LONGS_EQUAL(2, g_module.counters().channels_unusable);
+  UNSIGNED_LONGS_EQUAL(1, g_module.counters().no_solution);
+}
+
+TEST(FlightModule, ChannelsWithoutEphemerisAreNotUsed) {
+  hal::Telecommand tc;
+  tc.time = at(0);
+  tc.opcode = hal::Opcode::SetInertialEpoch;
+  tc.epoch = at(0);
+  g_up.put(tc);
+  hal::Navigation nav;
+  nav.time = at(0);
+  nav.valid = hal::kNavPositionValid;
+  nav.position_m = {7.0e6, 0.0, 0.0};
+  g_up.put(nav);
+  g_up.put(measurement(0, hal::kChannelTracking | hal::kChannelAmbiguityResolved));
+  run_to_end();
+  UNSIGNED_LONGS_EQUAL(0, g_module.last_frame().n_usable);
+  CHECK(g_module.ephemerides().counters().missing >= 2);
+}
+
+TEST(FlightModule, TelemetryIsOneSetOfPacketsAFrame) {
+  g_up.put(measurement(0, 0));
+  g_up.put(measurement(300, 0));
+  run_to_end();
+  UNSIGNED_LONGS_EQUAL(2, g_module.counters().frames);
+  // Boot event + 2 frames x (attitude, LOS, calibration, health) + events.
+  CHECK(g_module.telemetry().counters().packets_sent >= 9);
+  UNSIGNED_LONGS_EQUAL(0, g_module.telemetry().counters().write_failures);
+}
+
+TEST(FlightModule, RestartCommandReturnsToCollect) {
+  hal::Telecommand tc;
+  tc.time = at(0);
+  tc.opcode = hal::Opcode::RestartCalibration;
+  g_up.put(tc);
+  run_to_end();
+  CHECK(g_module.mode() == gpsatt::modes::Mode::Collect);
+  UNSIGNED_LONGS_EQUAL(1, g_module.counters().commands_accepted);
+}
