@@ -190,7 +190,8 @@ Status Calibrator::build_index(const WindowSource* source) {
   }
   report_.validation_samples = validation;
   // At least one training and (with a stride) one validation sample.
-  const bool enough = fit_.count_ > validation && (params_.validation_stride == 0 || validation > 0);
+  const bool enough =
+      fit_.count_ > validation && (params_.validation_stride == 0 || validation > 0);
   return enough ? Status::Ok : Status::Rejected;
 }
 
@@ -317,7 +318,8 @@ double Calibrator::network_validation_mse(const Mlp* net) const {
     const Vec2 out = (net == nullptr) ? in : net->evaluate(in);
     const double rx = out.x() - target.x();
     const double ry = out.y() - target.y();
-    if (!std::isfinite(rx) || !std::isfinite(ry) || std::fabs(rx) > 1e150 || std::fabs(ry) > 1e150) {
+    if (!std::isfinite(rx) || !std::isfinite(ry) || std::fabs(rx) > 1e150 ||
+        std::fabs(ry) > 1e150) {
       return -1.0;
     }
     sse += rx * rx + ry * ry;

@@ -64,12 +64,12 @@ struct CalibratorParams {
 // Why the last training ended without a swap.
 enum class CandidateRejection : std::uint8_t {
   None = 0,
-  NoSamples,        // too few usable samples to train and validate
-  SolverFailed,     // the solver stopped NotFinite (or could not start)
-  NotFinite,        // the candidate's parameters or losses are not finite
-  NoImprovement,    // validation mse not below the identity's (or the active network's)
-  SourceChanged,    // the window changed under the training
-  Aborted,          // abort_training()
+  NoSamples,      // too few usable samples to train and validate
+  SolverFailed,   // the solver stopped NotFinite (or could not start)
+  NotFinite,      // the candidate's parameters or losses are not finite
+  NoImprovement,  // validation mse not below the identity's (or the active network's)
+  SourceChanged,  // the window changed under the training
+  Aborted,        // abort_training()
 };
 
 const char* candidate_rejection_name(CandidateRejection r);
@@ -86,21 +86,21 @@ enum class TrainingProgress : std::uint8_t {
 struct CalibratorReport {
   LmState solver_state = LmState::Idle;
   CandidateRejection last_rejection = CandidateRejection::None;
-  bool active = false;                    // a trained network is correcting
-  std::size_t iterations = 0;             // of the current or last training
+  bool active = false;         // a trained network is correcting
+  std::size_t iterations = 0;  // of the current or last training
   std::size_t trials = 0;
-  std::size_t samples_used = 0;           // usable samples of the current or last training
-  std::size_t samples_skipped = 0;        // dropped: bad sample, no attitude, not finite
+  std::size_t samples_used = 0;     // usable samples of the current or last training
+  std::size_t samples_skipped = 0;  // dropped: bad sample, no attitude, not finite
   std::size_t validation_samples = 0;
-  double training_mse = 0.0;              // squared stereographic units
+  double training_mse = 0.0;  // squared stereographic units
   double validation_mse = 0.0;
-  double identity_validation_mse = 0.0;   // the raw LOS' error on the same samples
-  double active_validation_mse = 0.0;     // the active network's at the last swap
+  double identity_validation_mse = 0.0;  // the raw LOS' error on the same samples
+  double active_validation_mse = 0.0;    // the active network's at the last swap
   std::uint32_t trainings_started = 0;
   std::uint32_t candidates_accepted = 0;
   std::uint32_t candidates_rejected = 0;
-  std::uint32_t corrections = 0;          // correct() calls that applied a network
-  std::uint32_t correction_rejects = 0;   // correct() inputs refused (not finite, no image)
+  std::uint32_t corrections = 0;         // correct() calls that applied a network
+  std::uint32_t correction_rejects = 0;  // correct() inputs refused (not finite, no image)
 };
 
 // The training set seen as a least-squares model (see levenberg_marquardt.hpp):

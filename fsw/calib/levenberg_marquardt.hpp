@@ -38,7 +38,8 @@ namespace gpsatt::calib {
 
 enum class DampingRule : std::uint8_t {
   Trainlm,  // MATLAB trainlm: mu x mu_decrease on success, x mu_increase on failure
-  Nielsen,  // Nielsen (1999): mu x max(1/3, 1 - (2 rho - 1)^3) on success, x nu (2, 4, 8...) on failure
+  Nielsen,  // Nielsen (1999): mu x max(1/3, 1 - (2 rho - 1)^3) on success, x nu (2, 4, 8...) on
+            // failure
 };
 
 enum class LmState : std::uint8_t {
@@ -83,8 +84,8 @@ struct LmSettings {
   double mu_max = 1e10;         // trainlm's mu_max: stop beyond it
   double loss_goal = 0.0;       // training mse (squared residual units) at which to stop
   double gradient_min = 1e-14;  // 2-norm of the mse gradient at which to stop
-  std::size_t max_iterations = 100;       // accepted steps in all
-  std::size_t max_validation_fails = 6;   // trainlm's max_fail
+  std::size_t max_iterations = 100;      // accepted steps in all
+  std::size_t max_validation_fails = 6;  // trainlm's max_fail
 };
 
 // All zero: the state of a solver before start(). Big objects whose every
@@ -103,9 +104,15 @@ constexpr bool lm_settings_valid(const LmSettings& s) {
 template <typename Model, std::size_t NP>
 class LevenbergMarquardt {
  public:
+  // Constant expressions, so constant-initialised; clang-tidy 14 flags any
+  // template-dependent static in a header (a known false positive).
+  // NOLINTNEXTLINE(bugprone-dynamic-static-initializers)
   static constexpr std::size_t kMaxParameters = NP;
+  // NOLINTNEXTLINE(bugprone-dynamic-static-initializers)
   static constexpr std::size_t kResiduals = Model::kResiduals;
+  // NOLINTNEXTLINE(bugprone-dynamic-static-initializers)
   static constexpr std::size_t kMaxSamples = Model::kMaxSamples;
+  // NOLINTNEXTLINE(bugprone-dynamic-static-initializers)
   static constexpr std::size_t kPackedSize = packed_size(NP);
   // Damping increases tried in one iteration before giving up on it. mu
   // reaches mu_max from mu_min = 1e-20 in 30 Trainlm failures, fewer with Nielsen's.
@@ -467,13 +474,13 @@ class LevenbergMarquardt {
   std::size_t non_finite_trials_ = 0;
   std::size_t validation_fails_ = 0;
 
-  std::array<double, kPackedSize> packed_{};  // J^T J + mu I, then its factor
-  std::array<double, NP> diagonal_{};         // diag(J^T J), exact across retries
-  std::array<double, NP> gradient_{};         // J^T r
-  std::array<double, NP> step_{};             // h
-  std::array<double, NP> w_{};                // current parameters
-  std::array<double, NP> trial_{};            // w + h
-  std::array<double, NP> best_{};             // best so far
+  std::array<double, kPackedSize> packed_{};    // J^T J + mu I, then its factor
+  std::array<double, NP> diagonal_{};           // diag(J^T J), exact across retries
+  std::array<double, NP> gradient_{};           // J^T r
+  std::array<double, NP> step_{};               // h
+  std::array<double, NP> w_{};                  // current parameters
+  std::array<double, NP> trial_{};              // w + h
+  std::array<double, NP> best_{};               // best so far
   std::array<double, kResiduals * NP> rows_{};  // one sample's Jacobian rows
   std::array<double, kResiduals> residual_{};
 };

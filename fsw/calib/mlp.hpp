@@ -40,11 +40,15 @@ class Mlp {
                                         std::size_t k) {
     return 2 * j + k;
   }
-  static constexpr std::size_t b1_index(std::size_t hidden, std::size_t j) { return 2 * hidden + j; }
+  static constexpr std::size_t b1_index(std::size_t hidden, std::size_t j) {
+    return 2 * hidden + j;
+  }
   static constexpr std::size_t w2_index(std::size_t hidden, std::size_t o, std::size_t j) {
     return 3 * hidden + o * hidden + j;
   }
-  static constexpr std::size_t b2_index(std::size_t hidden, std::size_t o) { return 5 * hidden + o; }
+  static constexpr std::size_t b2_index(std::size_t hidden, std::size_t o) {
+    return 5 * hidden + o;
+  }
 
   // Sets the hidden-unit count (1..kMaxHidden) and makes the network the
   // identity. InvalidArgument (and no change) outside the range.

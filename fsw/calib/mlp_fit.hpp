@@ -19,6 +19,8 @@ template <std::size_t NS>
 class MlpFit {
  public:
   static constexpr std::size_t kResiduals = 2;
+  // A constant expression; see LevenbergMarquardt for the NOLINT.
+  // NOLINTNEXTLINE(bugprone-dynamic-static-initializers)
   static constexpr std::size_t kMaxSamples = NS;
 
   // InvalidArgument (and an empty fit) on a bad hidden count, null arrays,
@@ -52,8 +54,7 @@ class MlpFit {
 
   Status residuals_and_jacobian(std::size_t i, const double* params, double* r, double* rows,
                                 std::size_t stride) const {
-    const Vec2 out =
-        Mlp::evaluate_with_jacobian(hidden_, params, inputs_[i], rows, rows + stride);
+    const Vec2 out = Mlp::evaluate_with_jacobian(hidden_, params, inputs_[i], rows, rows + stride);
     r[0] = out.x() - targets_[i].x();
     r[1] = out.y() - targets_[i].y();
     return Status::Ok;

@@ -12,8 +12,12 @@
 
 namespace gpsatt::calib {
 
-constexpr std::size_t packed_size(std::size_t n) { return n * (n + 1) / 2; }
-constexpr std::size_t packed_index(std::size_t i, std::size_t j) { return i * (i + 1) / 2 + j; }
+constexpr std::size_t packed_size(std::size_t n) {
+  return n * (n + 1) / 2;
+}
+constexpr std::size_t packed_index(std::size_t i, std::size_t j) {
+  return i * (i + 1) / 2 + j;
+}
 
 // Factors the leading n x n packed matrix in place. Returns n on success;
 // on failure (a pivot not positive or not finite) returns the failing row f:

@@ -55,9 +55,7 @@ class Xoshiro256 {
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
 
  private:
-  static std::uint64_t rotl(std::uint64_t x, int k) {
-    return (x << k) | (x >> (64 - k));
-  }
+  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
 
   std::uint64_t s_[4];
 };

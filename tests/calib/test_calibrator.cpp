@@ -15,9 +15,9 @@ using gpsatt::Quat;
 using gpsatt::Status;
 using gpsatt::Vec2;
 using gpsatt::Vec3;
+using gpsatt::calib::Calibrator;
 using gpsatt::calib::CalibratorParams;
 using gpsatt::calib::CandidateRejection;
-using gpsatt::calib::Calibrator;
 using gpsatt::calib::Mlp;
 using gpsatt::calib::TrainingProgress;
 using gpsatt::calib::WindowSample;
@@ -84,7 +84,9 @@ class SyntheticWindow : public WindowSource {
   std::array<Vec3, kSamples> truth_{};
 };
 
-double angle(const Vec3& a, const Vec3& b) { return std::atan2(a.cross(b).norm(), a.dot(b)); }
+double angle(const Vec3& a, const Vec3& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
 
 CalibratorParams small_params() {
   CalibratorParams p;
@@ -130,13 +132,12 @@ Calibrator g_calibrator;  // about 196 KB: static, like the flight module's
 
 }  // namespace
 
-TEST_GROUP(Calibrator) {
-  void setup() override {
-    g_window.build(99, 1.0);
-    g_window.broken_ = kSamples;
-    g_window.poisoned_ = false;
-  }
-};
+TEST_GROUP(Calibrator){void setup() override{g_window.build(99, 1.0);
+g_window.broken_ = kSamples;
+g_window.poisoned_ = false;
+}
+}
+;
 
 TEST(Calibrator, AFreshStaticCalibratorIsAllZeroBytesSoItLivesInBss) {
   // A single non-zero default would move the whole 190 KB object (normal
@@ -173,8 +174,8 @@ TEST(Calibrator, RefusesEpochAttitudesThatAreNotUnitOrBeyondTheWindow) {
   CHECK(g_calibrator.set_epoch_attitude(gpsatt::cap::kWindowEpochs, Quat::Identity()) ==
         Status::InvalidArgument);
   CHECK(g_calibrator.set_epoch_attitude(0, Quat(2.0, 0.0, 0.0, 0.0)) == Status::InvalidArgument);
-  CHECK(g_calibrator.set_epoch_attitude(0, Quat(std::numeric_limits<double>::quiet_NaN(), 0, 0, 0)) ==
-        Status::InvalidArgument);
+  CHECK(g_calibrator.set_epoch_attitude(
+            0, Quat(std::numeric_limits<double>::quiet_NaN(), 0, 0, 0)) == Status::InvalidArgument);
   CHECK_FALSE(g_calibrator.has_epoch_attitude(0));
   CHECK(g_calibrator.set_epoch_attitude(0, Quat::Identity()) == Status::Ok);
   CHECK_TRUE(g_calibrator.has_epoch_attitude(0));

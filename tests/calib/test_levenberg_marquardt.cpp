@@ -376,8 +376,8 @@ TEST(LevenbergMarquardt, TrainlmDampingIsTenthOnSuccessAndTenfoldOnFailure) {
   DOUBLES_EQUAL(0.01, lm.mu(), 0.0);
   std::size_t checked = 0;
   while (lm.step(1) == LmState::Running && checked < 200) {
-    const double expected_log = -2.0 - static_cast<double>(lm.iterations()) +
-                                static_cast<double>(lm.rejected_trials());
+    const double expected_log =
+        -2.0 - static_cast<double>(lm.iterations()) + static_cast<double>(lm.rejected_trials());
     if (expected_log > -20.0) {  // above the floor mu_min = 1e-20
       DOUBLES_EQUAL(expected_log, std::log10(lm.mu()), 1e-9);
       ++checked;

@@ -9,9 +9,9 @@
 
 #include "CppUTest/TestHarness.h"
 
+using gpsatt::Status;
 using gpsatt::Vec2;
 using gpsatt::calib::Mlp;
-using gpsatt::Status;
 
 namespace {
 
@@ -132,7 +132,8 @@ TEST(Mlp, JacobianMatchesCentralDifferencesForEveryParameter) {
   const Vec2 inputs[3] = {Vec2(0.2, -0.5), Vec2(-1.3, 0.6), Vec2(0.0, 1.5)};
   double worst = 0.0;
   for (const Vec2& in : inputs) {
-    const Vec2 out = Mlp::evaluate_with_jacobian(40, net.parameters(), in, row_x.data(), row_y.data());
+    const Vec2 out =
+        Mlp::evaluate_with_jacobian(40, net.parameters(), in, row_x.data(), row_y.data());
     const Vec2 plain = net.evaluate(in);
     DOUBLES_EQUAL(plain.x(), out.x(), 1e-15);
     DOUBLES_EQUAL(plain.y(), out.y(), 1e-15);
