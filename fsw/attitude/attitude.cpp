@@ -75,8 +75,7 @@ Status information(const Mat3& f, double* geometry, Mat3* f_inv) {
 // tr(A B^T) = x^T K x with K = [[B + B^T - tr(B) I, -z], [-z^T, tr(B)]],
 // z = (B23 - B32, B31 - B13, B12 - B21). The optimum is K's dominant
 // eigenvector.
-Status davenport(const Mat3& b, Quat* q, double* lambda_max, double* lambda_second,
-                 int* sweeps) {
+Status davenport(const Mat3& b, Quat* q, double* lambda_max, double* lambda_second, int* sweeps) {
   const double sigma = b.trace();
   const Vec3 z(b(1, 2) - b(2, 1), b(2, 0) - b(0, 2), b(0, 1) - b(1, 0));
   Mat4 k;

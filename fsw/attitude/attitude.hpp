@@ -25,12 +25,12 @@ constexpr double kMinGeometry = 1e-10;
 constexpr double kUnitTolerance = 1e-6;
 
 struct AttitudeSolution {
-  Quat q = Quat::Identity();   // A = R(q) maps reference to body; w >= 0
-  Mat3 a = Mat3::Identity();   // the same attitude matrix
-  double loss = 0.0;           // sum w_i |u_i - A s_i|^2 (eq. 3.10, weighted)
-  double lambda_max = 0.0;     // Davenport's largest eigenvalue (<= sum w)
-  double eigen_gap = 0.0;      // (lambda_1 - lambda_2) / sum w: 0 = ambiguous
-  double geometry = 0.0;       // lambda_min(F) / lambda_max(F), F as above: 0 = collinear
+  Quat q = Quat::Identity();       // A = R(q) maps reference to body; w >= 0
+  Mat3 a = Mat3::Identity();       // the same attitude matrix
+  double loss = 0.0;               // sum w_i |u_i - A s_i|^2 (eq. 3.10, weighted)
+  double lambda_max = 0.0;         // Davenport's largest eigenvalue (<= sum w)
+  double eigen_gap = 0.0;          // (lambda_1 - lambda_2) / sum w: 0 = ambiguous
+  double geometry = 0.0;           // lambda_min(F) / lambda_max(F), F as above: 0 = collinear
   Mat3 covariance = Mat3::Zero();  // rad^2, body frame: sigma^2 F^-1 (see README)
   std::size_t n_used = 0;
   int sweeps = 0;  // Jacobi sweeps on K

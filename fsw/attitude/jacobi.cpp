@@ -96,7 +96,7 @@ Status jacobi_eigen(Mat<N, N>* a_ptr, Mat<N, N>* v_ptr, int* sweeps_used) {
     }
   }
   return off_diagonal_norm2(a) <= kTolerance * kTolerance * norm2 ? Status::Ok
-                                                                   : Status::NotConverged;
+                                                                  : Status::NotConverged;
 }
 
 template Status jacobi_eigen<3>(Mat<3, 3>*, Mat<3, 3>*, int*);

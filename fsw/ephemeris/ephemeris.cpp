@@ -13,9 +13,8 @@ bool finite(double v) {
 }
 
 bool all_finite(const BroadcastElements& e) {
-  const double v[] = {e.toe,    e.sqrtA, e.e,      e.i0,   e.Omega0, e.OmegaDot, e.omega,
-                      e.M0,     e.deltaN, e.idot,  e.cuc,  e.cus,    e.crc,      e.crs,
-                      e.cic,    e.cis};
+  const double v[] = {e.toe,    e.sqrtA, e.e,   e.i0,  e.Omega0, e.OmegaDot, e.omega, e.M0,
+                      e.deltaN, e.idot,  e.cuc, e.cus, e.crc,    e.crs,      e.cic,   e.cis};
   for (double x : v) {
     if (!finite(x)) {
       return false;
@@ -75,8 +74,7 @@ Status satellite_position(const BroadcastElements& eph, const GpsTime& t, Satell
   // the next one. Anything else is a set from another week.
   const double full = seconds_between(t, GpsTime{eph.week, eph.toe});
   const double weeks_apart = full - tk;
-  if (std::fabs(weeks_apart) > 1.0 &&
-      std::fabs(weeks_apart - constants::kSecondsPerWeek) > 1.0) {
+  if (std::fabs(weeks_apart) > 1.0 && std::fabs(weeks_apart - constants::kSecondsPerWeek) > 1.0) {
     return Status::Stale;
   }
 

@@ -44,8 +44,8 @@ constexpr double kMinSqrtA = 2500.0;      // sqrt(m): 6.25e6 m, below is no GPS 
 constexpr double kMaxSqrtA = 8192.0;      // sqrt(m): the ICD field's range
 
 struct SatelliteState {
-  Vec3 r_ecef = Vec3::Zero();  // m, at the requested time
-  double tk = 0.0;             // s from toe (after week crossover)
+  Vec3 r_ecef = Vec3::Zero();      // m, at the requested time
+  double tk = 0.0;                 // s from toe (after week crossover)
   double eccentric_anomaly = 0.0;  // rad
   double kepler_residual = 0.0;    // |M - (E - e sin E)|, rad
 };
@@ -66,8 +66,7 @@ struct SatelliteState {
 // telecommand), then fixed. r_inertial = R3(-theta) r_ecef with
 // theta = omegaE (t - epoch).
 [[nodiscard]] Vec3 ecef_to_inertial(const Vec3& r_ecef, const GpsTime& t, const GpsTime& epoch);
-[[nodiscard]] Vec3 inertial_to_ecef(const Vec3& r_inertial, const GpsTime& t,
-                                    const GpsTime& epoch);
+[[nodiscard]] Vec3 inertial_to_ecef(const Vec3& r_inertial, const GpsTime& t, const GpsTime& epoch);
 
 // Unit LOS from the user to the GPS satellite, s = (r_gps - r_user)/|.|,
 // both in the same frame. Status::Singular if they coincide (< 1 m),
@@ -76,12 +75,12 @@ struct SatelliteState {
 
 // Why the store refused a set or a position, counted.
 struct EphemerisCounters {
-  std::uint32_t accepted = 0;     // sets stored
-  std::uint32_t bad_prn = 0;      // PRN outside 1..32 (set or query)
-  std::uint32_t invalid = 0;      // fields non-finite or out of range
-  std::uint32_t unhealthy = 0;    // health != 0: set refused, stored one dropped
-  std::uint32_t stale = 0;        // |tk| over the limit at a query
-  std::uint32_t missing = 0;      // query for a PRN without a set
+  std::uint32_t accepted = 0;       // sets stored
+  std::uint32_t bad_prn = 0;        // PRN outside 1..32 (set or query)
+  std::uint32_t invalid = 0;        // fields non-finite or out of range
+  std::uint32_t unhealthy = 0;      // health != 0: set refused, stored one dropped
+  std::uint32_t stale = 0;          // |tk| over the limit at a query
+  std::uint32_t missing = 0;        // query for a PRN without a set
   std::uint32_t not_converged = 0;  // Kepler iteration limit reached
 };
 

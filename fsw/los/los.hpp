@@ -20,7 +20,7 @@ using PerBaseline = std::array<double, cap::kBaselines>;
 
 // The array's part of the parameter table.
 struct ArrayParams {
-  Baselines baselines_m{};        // body frame, slave minus master, m; z ignored (coplanar)
+  Baselines baselines_m{};         // body frame, slave minus master, m; z ignored (coplanar)
   PerBaseline line_bias_cycles{};  // d_i of eq. 3.4, cycles
 };
 
@@ -46,9 +46,9 @@ enum class LosReject : std::uint8_t {
 };
 
 struct LosEstimate {
-  Vec3 u = Vec3::Zero();     // body-frame unit LOS (valid only if reason == None)
-  Vec2 xy = Vec2::Zero();    // the 2-D least-squares (ux, uy), before the constraint
-  double residual_m = 0.0;   // |dr - H xy|, m: the one redundant degree of freedom
+  Vec3 u = Vec3::Zero();    // body-frame unit LOS (valid only if reason == None)
+  Vec2 xy = Vec2::Zero();   // the 2-D least-squares (ux, uy), before the constraint
+  double residual_m = 0.0;  // |dr - H xy|, m: the one redundant degree of freedom
   LosReject reason = LosReject::None;
 };
 

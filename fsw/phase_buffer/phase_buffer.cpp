@@ -75,8 +75,8 @@ Status PhaseBuffer::add_entry(std::uint8_t prn, const Sd& sd_cycles, const Vec3&
     ++counters_.entries_refused;
     return Status::Full;
   }
-  bool good = prn >= 1 && prn <= cap::kMaxPrn && is_unit(ref_los) && is_unit(raw_los) &&
-              raw_los.z() >= 0.0;
+  bool good =
+      prn >= 1 && prn <= cap::kMaxPrn && is_unit(ref_los) && is_unit(raw_los) && raw_los.z() >= 0.0;
   for (std::size_t k = 0; k < cap::kBaselines; ++k) {
     good = good && std::isfinite(sd_cycles[k]) && std::fabs(sd_cycles[k]) <= kMaxAbsSdCycles;
   }

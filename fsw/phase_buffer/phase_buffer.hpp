@@ -40,7 +40,7 @@ static_assert(sizeof(Entry) == 48, "keep the window entry at 48 bytes (RAM budge
 constexpr std::uint8_t kEpochAttitudeValid = 0x01;  // q_ref holds the ground's attitude
 
 struct Epoch {
-  double t_s = 0.0;                         // continuous GPS seconds, week * 604800 + sow
+  double t_s = 0.0;                                 // continuous GPS seconds, week * 604800 + sow
   std::array<double, 4> q_ref{1.0, 0.0, 0.0, 0.0};  // known-mode attitude reference, w x y z
   std::uint8_t n_entries = 0;
   std::uint8_t flags = 0;

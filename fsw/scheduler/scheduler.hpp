@@ -21,12 +21,12 @@ using TickFn = std::uint64_t (*)(void* context);
 struct Task {
   TaskFn fn = nullptr;
   void* context = nullptr;
-  const char* name = "";          // static string, for telemetry
+  const char* name = "";           // static string, for telemetry
   std::uint64_t budget_ticks = 0;  // worst-case budget; 0 = none
 };
 
 struct TaskStats {
-  std::uint64_t last_ticks = 0;   // execution time in the latest frame
+  std::uint64_t last_ticks = 0;  // execution time in the latest frame
   std::uint64_t max_ticks = 0;
   std::uint64_t total_ticks = 0;  // sum over runs (mean = total / runs)
   std::uint32_t runs = 0;

@@ -89,7 +89,9 @@ AttitudeSolution g_sol;
 TEST_GROUP(Attitude) {
   std::array<LosPair, kN + 1> pairs{};
   AttitudeSolution& sol = g_sol;
-  void setup() override { sol = AttitudeSolution{}; }
+  void setup() override {
+    sol = AttitudeSolution{};
+  }
 };
 
 TEST(Attitude, NoiseFreeLosGiveTheTrueAttitudeAndZeroLoss) {

@@ -121,8 +121,8 @@ TEST(Ephemeris, RadiusCorrectionsChangeTheRadiusByTheHarmonicTerms) {
   CHECK(gpsatt::ephemeris::satellite_position(el, t, &st) == Status::Ok);
   const double n = std::sqrt(c::kEarthGM / (kA * kA * kA));
   const double phi = el.omega + el.M0 + n * 500.0;  // e = 0: true = mean anomaly
-  DOUBLES_EQUAL(kA + el.crc * std::cos(2.0 * phi) + el.crs * std::sin(2.0 * phi),
-                st.r_ecef.norm(), 1e-6);
+  DOUBLES_EQUAL(kA + el.crc * std::cos(2.0 * phi) + el.crs * std::sin(2.0 * phi), st.r_ecef.norm(),
+                1e-6);
 }
 
 TEST(Ephemeris, WeekCrossoverFoldsTkIntoHalfAWeek) {
