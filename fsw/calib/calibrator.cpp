@@ -157,6 +157,15 @@ Vec3 Calibrator::rotate(std::size_t epoch, const Vec3& s) const {
   return Quat(q[0], q[1], q[2], q[3]) * s;
 }
 
+Status Calibrator::epoch_attitude(std::size_t epoch, Quat* out) const {
+  if (out == nullptr || !has_epoch_attitude(epoch)) {
+    return Status::NotReady;
+  }
+  const double* q = attitudes_.data() + 4 * epoch;
+  *out = Quat(q[0], q[1], q[2], q[3]);
+  return Status::Ok;
+}
+
 Status Calibrator::build_index(const WindowSource* source) {
   fit_.source_ = source;
   fit_.attitudes_ = &attitudes_;

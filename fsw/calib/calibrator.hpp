@@ -153,6 +153,8 @@ class Calibrator {
   Status set_epoch_attitude(std::size_t epoch, const Quat& attitude);
   void clear_epoch_attitudes();
   bool has_epoch_attitude(std::size_t epoch) const;
+  // The attitude set for an epoch (unit, scalar first); NotReady if none.
+  Status epoch_attitude(std::size_t epoch, Quat* out) const;
 
   // Starts a training of a fresh candidate (Nguyen-Widrow from the seed, or
   // the active network's weights if warm_start) on the usable samples of

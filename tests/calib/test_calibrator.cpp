@@ -177,8 +177,15 @@ TEST(Calibrator, RefusesEpochAttitudesThatAreNotUnitOrBeyondTheWindow) {
   CHECK(g_calibrator.set_epoch_attitude(
             0, Quat(std::numeric_limits<double>::quiet_NaN(), 0, 0, 0)) == Status::InvalidArgument);
   CHECK_FALSE(g_calibrator.has_epoch_attitude(0));
-  CHECK(g_calibrator.set_epoch_attitude(0, Quat::Identity()) == Status::Ok);
+  Quat got;
+  CHECK(g_calibrator.epoch_attitude(0, &got) == Status::NotReady);
+  const Quat q = epoch_attitude(4);
+  CHECK(g_calibrator.set_epoch_attitude(0, q) == Status::Ok);
   CHECK_TRUE(g_calibrator.has_epoch_attitude(0));
+  CHECK(g_calibrator.epoch_attitude(0, &got) == Status::Ok);
+  DOUBLES_EQUAL(0.0, got.angularDistance(q), 1e-12);
+  g_calibrator.clear_epoch_attitudes();
+  CHECK_FALSE(g_calibrator.has_epoch_attitude(0));
 }
 
 TEST(Calibrator, CorrectsAsTheIdentityUntilACandidateIsAccepted) {
