@@ -57,9 +57,11 @@ function(gpsatt_cm7_image target)
   set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${GPSATT_CM7_LINKER_SCRIPT})
 endfunction()
 
-# A CppUTest image: CppUTest prints doubles, so nano's printf keeps floats.
+# A CppUTest image: CppUTest's heap 16-byte aligned for Eigen (test_heap.c);
+# CppUTest prints doubles, so nano's printf keeps floats.
 function(gpsatt_target_test_executable target)
   gpsatt_cm7_image(${target})
+  target_sources(${target} PRIVATE ${GPSATT_CM7_DIR}/test_heap.c)
   target_link_options(${target} PRIVATE -u _printf_float)
 endfunction()
 

@@ -2,7 +2,7 @@
 # Runs a gpsatt Cortex-M7 image under QEMU (mps2-an500) with Arm
 # semihosting: the image's stdout/stderr appear on stdout, its arguments reach
 # main() (SYS_GET_CMDLINE), and its exit code is this script's exit code.
-# A run longer than GPSATT_QEMU_TIMEOUT seconds (default 600) is killed and
+# A run longer than GPSATT_QEMU_TIMEOUT seconds (default 300) is killed and
 # fails with 124.
 #
 #   run-qemu.sh IMAGE.elf [ARG ...]
@@ -19,7 +19,7 @@ config="enable=on,target=native,arg=$(basename "$image")"
 for a in "$@"; do
   config+=",arg=${a//,/,,}"
 done
-limit="${GPSATT_QEMU_TIMEOUT:-600}"
+limit="${GPSATT_QEMU_TIMEOUT:-300}"
 timeout -k 5 "$limit" qemu-system-arm -M mps2-an500 -nographic -monitor none \
   -semihosting-config "$config" -kernel "$image" </dev/null
 rc=$?

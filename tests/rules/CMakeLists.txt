@@ -4,6 +4,10 @@
 #  symbol_audit_selftest  the audit fails on a deliberately bad object
 #  stack_report           no flight frame over budget, none dynamic
 #  stack_report_selftest  the check fails on a deliberately bad object
+#  footprint              (cortex-m7, label footprint) the flight image's
+#                         text+data and data+bss within config/budgets.toml
+#  footprint_selftest     the footprint check fails over a tiny budget
+#                         (both defined by gpsatt_target_rules(), below)
 if(EXISTS /usr/bin/python3)
   set(GPSATT_PYTHON /usr/bin/python3)
 else()
