@@ -346,7 +346,7 @@ Status FlightModule::task_telemetry(void* self) {
 
 Status FlightModule::measure() {
   const hal::Measurement& m = measurement_;
-  frame_ = FrameData{};
+  frame_.reset();
   frame_.time = m.time;
   frame_.t = to_gps_time(m.time);
   frame_.n_channels = m.n_channels > cap::kMaxChannels ? cap::kMaxChannels : m.n_channels;
@@ -372,39 +372,43 @@ Status FlightModule::measure() {
                        navigation_.position_m[2]);
   const Vec3 user = ephemeris::ecef_to_inertial(user_ecef, frame_.t, inertial_epoch_);
   for (std::size_t c = 0; c < frame_.n_channels; ++c) {
-    const hal::MeasurementChannel& ch = m.channels[c];
-    ChannelData& out = frame_.channels[c];
-    out.prn = ch.prn;
-    const std::uint8_t need = hal::kChannelTracking | hal::kChannelAmbiguityResolved;
-    if ((ch.flags & need) != need) {
-      ++counters_.channels_unusable;
-      continue;
-    }
-    ephemeris::SatelliteState sat;
-    if (ephemerides_.position(ch.prn, frame_.t, &sat) != Status::Ok) {
-      (void)tm_.event(m.time, hal::EventId::EphemerisMissing, hal::Severity::Warning, 1,
-                      static_cast<double>(ch.prn));
-      continue;
-    }
-    const Vec3 gps = ephemeris::ecef_to_inertial(sat.r_ecef, frame_.t, inertial_epoch_);
-    Vec3 s;
-    if (ephemeris::reference_los(gps, user, &s) != Status::Ok) {
-      continue;
-    }
-    los::LosEstimate est;
-    const los::PerBaseline sd{ch.sd_cycles[0], ch.sd_cycles[1], ch.sd_cycles[2]};
-    const Status ls = los::estimate_los(geometry_, sd, &est);
-    out.reject = est.reason;
-    if (ls != Status::Ok) {
-      continue;
-    }
-    out.ref = s;
-    out.raw = est.u;
-    out.sd_cycles = sd;
-    out.usable = true;
-    ++frame_.n_usable;
+    measure_channel(c, user);
   }
   return Status::Ok;
+}
+
+void FlightModule::measure_channel(std::size_t c, const Vec3& user) {
+  const hal::MeasurementChannel& ch = measurement_.channels[c];
+  ChannelData& out = frame_.channels[c];
+  out.prn = ch.prn;
+  const std::uint8_t need = hal::kChannelTracking | hal::kChannelAmbiguityResolved;
+  if ((ch.flags & need) != need) {
+    ++counters_.channels_unusable;
+    return;
+  }
+  ephemeris::SatelliteState sat;
+  if (ephemerides_.position(ch.prn, frame_.t, &sat) != Status::Ok) {
+    (void)tm_.event(measurement_.time, hal::EventId::EphemerisMissing, hal::Severity::Warning, 1,
+                    static_cast<double>(ch.prn));  // counted by the store
+    return;
+  }
+  const Vec3 gps = ephemeris::ecef_to_inertial(sat.r_ecef, frame_.t, inertial_epoch_);
+  Vec3 s;
+  if (ephemeris::reference_los(gps, user, &s) != Status::Ok) {
+    return;
+  }
+  los::LosEstimate est;
+  const los::PerBaseline sd{ch.sd_cycles[0], ch.sd_cycles[1], ch.sd_cycles[2]};
+  const Status ls = los::estimate_los(geometry_, sd, &est);
+  out.reject = est.reason;
+  if (ls != Status::Ok) {
+    return;
+  }
+  out.ref = s;
+  out.raw = est.u;
+  out.sd_cycles = sd;
+  out.usable = true;
+  ++frame_.n_usable;
 }
 
 Status FlightModule::raw_attitude() {

@@ -102,6 +102,7 @@ class FlightModule {
   static Status task_correct(void* self);
   static Status task_telemetry(void* self);
   Status measure();
+  void measure_channel(std::size_t c, const Vec3& user);
   Status raw_attitude();
   Status calibrate();
   Status correct();

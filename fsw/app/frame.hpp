@@ -37,6 +37,24 @@ struct FrameData {
   attitude::AttitudeSolution cal{};
   bool have_reference = false;    // an ATTITUDE_REFERENCE for this epoch
   Quat reference = Quat::Identity();
+
+  // Back to the defaults in place (a FrameData temporary would be a 2 KiB
+  // stack object).
+  void reset() {
+    time = hal::GpsTime{};
+    t = ephemeris::GpsTime{};
+    n_channels = 0;
+    for (ChannelData& c : channels) {
+      c = ChannelData{};
+    }
+    n_usable = 0;
+    raw_valid = false;
+    raw = attitude::AttitudeSolution{};
+    cal_valid = false;
+    cal = attitude::AttitudeSolution{};
+    have_reference = false;
+    reference = Quat::Identity();
+  }
 };
 
 }  // namespace gpsatt::app

@@ -32,7 +32,7 @@ struct Params {
   std::uint16_t window_epochs = 288;      // epochs collected before training, 1..cap::kWindowEpochs
   std::uint16_t validation_stride = 5;    // every k-th sample held out (0: none, never 1)
   calib::LmSettings lm{};                 // Levenberg-Marquardt settings
-  std::uint16_t lm_iterations_per_frame = 10;  // bounded work in one 300 s frame, >= 1
+  std::uint16_t lm_iterations_per_frame = 50;  // bounded work in one 300 s frame, >= 1 (about 5 s host CPU)
   std::uint16_t max_outer_iterations = 8;      // unknown mode: attitude/train loops, >= 1
   double outer_attitude_tolerance_rad = 1.0e-6;  // unknown mode: stop when attitudes move less
   double outer_loss_tolerance = 1.0e-3;          // unknown mode: ... and the loss changes less (relative)

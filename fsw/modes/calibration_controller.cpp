@@ -273,14 +273,14 @@ void CalibrationController::train(FrameOutcome* out) {
   }
   // Unknown mode: attitudes again with the new network; converged when they
   // and the loss stop changing.
-  const std::array<Quat, cap::kWindowEpochs> before = attitudes_;
-  const std::array<bool, cap::kWindowEpochs> before_ok = attitude_ok_;
+  previous_attitudes_ = attitudes_;  // members, not locals: 9 KiB
+  previous_ok_ = attitude_ok_;
   const double loss = r.training_mse;
   const Status s = start_training(true, out);
   double change = 0.0;
   for (std::size_t i = 0; i < window_.size(); ++i) {
-    if (before_ok[i] && attitude_ok_[i]) {
-      const double d = angle_between(before[i], attitudes_[i]);
+    if (previous_ok_[i] && attitude_ok_[i]) {
+      const double d = angle_between(previous_attitudes_[i], attitudes_[i]);
       change = d > change ? d : change;
     }
   }

@@ -148,6 +148,8 @@ class CalibrationController {
   WindowView view_;
   std::array<Quat, cap::kWindowEpochs> attitudes_{};  // current epoch attitudes
   std::array<bool, cap::kWindowEpochs> attitude_ok_{};
+  std::array<Quat, cap::kWindowEpochs> previous_attitudes_{};  // the last outer iteration's
+  std::array<bool, cap::kWindowEpochs> previous_ok_{};
   double previous_loss_ = 0.0;
   std::uint32_t lm_base_ = 0;  // LM iterations of the finished trainings of this calibration
   ControllerReport report_{};
