@@ -8,10 +8,16 @@ namespace {
 
 bool finite_in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
 
+// Component by component: Eigen's allFinite() computes x - x, which raises
+// FE_INVALID on an infinity.
+bool finite3(const Vec3& a) {
+  return std::isfinite(a.x()) && std::isfinite(a.y()) && std::isfinite(a.z());
+}
+
 ParamField first_bad(const Params& p) {
   for (std::size_t i = 0; i < cap::kBaselines; ++i) {
     const Vec3& a = p.array.baselines_m[i];
-    if (!a.allFinite() || a.norm() < 0.01 || a.norm() > 100.0 || std::fabs(a.z()) > 1e-9) {
+    if (!finite3(a) || a.norm() < 0.01 || a.norm() > 100.0 || std::fabs(a.z()) > 1e-9) {
       return ParamField::Baselines;  // coplanar array, 1 cm .. 100 m
     }
     if (!finite_in(p.array.line_bias_cycles[i], -1000.0, 1000.0)) {

@@ -50,7 +50,7 @@ TEST(Params, RejectsBaselinesOutOfThePlaneOrCollinear) {
   p.array.baselines_m[1] = Vec3(2.0, 0.0, 0.0);
   CHECK(check(p) == ParamField::Baselines);
   p = Params{};
-  p.array.baselines_m[2] = Vec3(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0);
+  p.array.baselines_m[2] = Vec3(std::numeric_limits<double>::infinity(), 0.0, 0.0);
   CHECK(check(p) == ParamField::Baselines);
 }
 
