@@ -119,6 +119,11 @@ class Decoder {
   std::array<bool, kMaxPrn> have_eph_time_{};
 };
 
+// Copies the decoder's counters into HEALTH counters 0..11 (ICD section
+// 5.5; the five field reasons are summed into RejectedField). Counters
+// 12..15 belong to the flight module and are left as they are.
+void fill_health_counters(const Decoder& d, TmHealth* h);
+
 // The time tag of a packet (its secondary header).
 GpsTime packet_time(const Packet& p);
 

@@ -705,3 +705,26 @@ TEST(Decoder, NamesEveryStatus) {
   STRCMP_EQUAL("time-not-increasing", decode_status_name(DecodeStatus::TimeNotIncreasing));
   UNSIGNED_LONGS_EQUAL(kRejectReasons - 1, reject_index(DecodeStatus::TimeNotIncreasing));
 }
+
+TEST(Decoder, FillsTheHealthCountersFromItsOwn) {
+  test::make_measurement(3, 1.0, &g_pkt);
+  std::size_t n = encode_packet(g_pkt, g_one);
+  feed_bytes(g_one, n);
+  feed_bytes(g_one, n);  // repeated time
+  g_pkt.body.measurement.channels[0].prn = 0;
+  g_pkt.body.measurement.time = test::time_at(2.0);
+  n = encode_packet(g_pkt, g_one);
+  feed_bytes(g_one, n);  // PRN out of range
+  g_pkt.body.measurement.channels[0].prn = 3;
+  g_pkt.body.measurement.channels[0].sd_cycles[0] = kNaN;
+  n = encode_packet(g_pkt, g_one);
+  feed_bytes(g_one, n);  // not finite
+  TmHealth h{};
+  h.counters[12] = 7;
+  fill_health_counters(g_dec, &h);
+  UNSIGNED_LONGS_EQUAL(1, h.counters[static_cast<std::size_t>(HealthCounter::AcceptedMeasurement)]);
+  UNSIGNED_LONGS_EQUAL(1, h.counters[static_cast<std::size_t>(HealthCounter::RejectedTime)]);
+  UNSIGNED_LONGS_EQUAL(2, h.counters[static_cast<std::size_t>(HealthCounter::RejectedField)]);
+  UNSIGNED_LONGS_EQUAL(0, h.counters[static_cast<std::size_t>(HealthCounter::RejectedCrc)]);
+  UNSIGNED_LONGS_EQUAL(7, h.counters[12]);  // the flight module's own, untouched
+}
