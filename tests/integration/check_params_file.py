@@ -3,14 +3,16 @@
 
 Checks (each a separate case; the script exits 1 listing every failure):
 - config/params/default.toml names every key the loader accepts
-  (fsw/app/host/params_file.cpp) and nothing else, and gpsatt-fsw accepts it
-  (exit 0 on an empty uplink);
+  (fsw/app/host/params_file.cpp) and nothing else, its values are the
+  defaults of the code (the initialisers of Params and LmSettings), and
+  gpsatt-fsw accepts it (exit 0 on an empty uplink);
 - a bad file (unknown key or section, wrong type, out of range for the
   reader or for the validator, TOML syntax, missing file) makes gpsatt-fsw
   print exactly one line on standard error naming the file and the key,
   exit 2, and write no telemetry.
 
 Usage: check_params_file.py --fsw EXE --default TOML --loader CPP --work DIR
+                            [--params-hpp HPP --lm-hpp HPP]
 """
 import argparse
 import os
@@ -52,6 +54,33 @@ def loader_keys(cpp):
     return keys
 
 
+def code_defaults(params_hpp, lm_hpp):
+    """(section, key) -> default value, read from the initialisers of Params and LmSettings."""
+    out = {}
+    field = re.compile(r"^\s*(?:std::)?[\w:]+\s+(\w+)\s*=\s*([^;]+);", re.M)
+    src = open(params_hpp).read()
+    body = src[src.index("struct Params {"):]
+    body = body[:body.index("\n};")]
+    rename = {"calibration_mode": "mode", "network_seed": "seed"}
+    limits = {"ephemeris_max_age_s", "navigation_max_age_s", "los_sigma_rad", "min_channels"}
+    for name, expr in field.findall(body):
+        key = rename.get(name, name)
+        sec = "limits" if name in limits else "calibration"
+        if name == "calibration_mode":
+            out[(sec, key)] = expr.split("::")[-1].strip().lower()
+        else:
+            out[(sec, key)] = eval(expr, {"__builtins__": {}})  # numeric literals and * only
+    lm = open(lm_hpp).read()
+    body = lm[lm.index("struct LmSettings {"):]
+    body = body[:body.index("\n};")]
+    for name, expr in field.findall(body):
+        if name == "rule":
+            out[("lm", name)] = expr.split("::")[-1].strip().lower()
+        else:
+            out[("lm", name)] = eval(expr, {"__builtins__": {}})
+    return out
+
+
 BAD = [
     # tag, file text, key the line must name, fragment of the message
     ("unknown_key", "[limits]\nmin_channels = 3\nfoo = 1\n", "limits.foo", "unknown key"),
@@ -82,6 +111,8 @@ def main():
     ap.add_argument("--default", required=True)
     ap.add_argument("--loader", required=True)
     ap.add_argument("--work", required=True)
+    ap.add_argument("--params-hpp", help="fsw/app/params.hpp: check the documented values against it")
+    ap.add_argument("--lm-hpp", help="fsw/calib/levenberg_marquardt.hpp (LmSettings)")
     a = ap.parse_args()
     shutil.rmtree(a.work, ignore_errors=True)
     os.makedirs(a.work)
@@ -93,6 +124,13 @@ def main():
         check(have == ks, "default.toml [%s]: keys %s, the loader accepts %s" % (sec, sorted(have), sorted(ks)))
     check(set(doc.keys()) == {"array", "limits", "calibration", "lm"},
           "default.toml sections %s" % sorted(doc.keys()))
+    if a.params_hpp and a.lm_hpp:
+        want = code_defaults(a.params_hpp, a.lm_hpp)
+        check(len(want) >= 20, "read only %d defaults from the headers" % len(want))
+        for (sec, key), v in sorted(want.items()):
+            got = doc.get(sec, {}).get(key)
+            same = got == v if isinstance(v, str) else (isinstance(got, (int, float)) and got == v)
+            check(same, "default.toml [%s] %s = %r, the code's default is %r" % (sec, key, got, v))
     p, _ = run_fsw(a.fsw, a.default, a.work, "default")
     check(p.returncode == 0, "default.toml refused (exit %d): %s" % (p.returncode, p.stderr.strip()))
 
