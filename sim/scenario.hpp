@@ -46,8 +46,9 @@ struct Scenario {
   // [multipath]
   bool multipath_enabled = true;
   std::int64_t multipath_degree = 15;
-  std::array<double, 4> multipath_rms_m{0.0075, 0.005, 0.0075, 0.005};
-  std::int64_t multipath_seed = 7;
+  // Tuned against the thesis's raw figures (docs/multipath.md, tools/tune_multipath.py).
+  std::array<double, 4> multipath_rms_m{0.0042, 0.0028, 0.0042, 0.0028};
+  std::int64_t multipath_seed = 4;
   // [noise]
   bool noise_enabled = true;
   double phase_sigma_m = 0.0005;

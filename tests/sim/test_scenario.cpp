@@ -31,7 +31,9 @@ TEST(Scenario, AnEmptyFileIsTheThesisScenario) {
   DOUBLES_EQUAL(7.0e6, s.semi_major_axis_m, 0.0);
   DOUBLES_EQUAL(23.0, s.inclination_deg, 0.0);
   DOUBLES_EQUAL(300.0, s.step_s, 0.0);
-  DOUBLES_EQUAL(0.0075, s.multipath_rms_m[0], 0.0);
+  DOUBLES_EQUAL(0.0042, s.multipath_rms_m[0], 0.0);
+  DOUBLES_EQUAL(0.0028, s.multipath_rms_m[1], 0.0);
+  LONGS_EQUAL(4, s.multipath_seed);
   DOUBLES_EQUAL(0.0005, s.phase_sigma_m, 0.0);
   LONGS_EQUAL(40, s.hidden_units);
   STRCMP_EQUAL("unknown", s.calibration_mode.c_str());
