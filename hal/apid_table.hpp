@@ -10,10 +10,10 @@ namespace gpsatt::hal::detail {
 
 struct ApidInfo {
   Apid apid;
-  bool telecommand;          // packet type bit 1
-  std::uint16_t min_user;    // user data bytes
+  bool telecommand;        // packet type bit 1
+  std::uint16_t min_user;  // user data bytes
   std::uint16_t max_user;
-  bool strict_time;          // time tag strictly increasing (else non-decreasing)
+  bool strict_time;  // time tag strictly increasing (else non-decreasing)
   const char* name;
 };
 

@@ -72,7 +72,8 @@ EncodeResult encode(const Measurement& p, std::uint16_t seq, std::uint8_t* out, 
   }
   Writer w{};
   Frame f{out, cap, 0};
-  if (!begin(Apid::Measurement, p.time, seq, detail::kMeasurementFixed + p.n_channels * kMeasurementChannelBytes, &f, &w)) {
+  if (!begin(Apid::Measurement, p.time, seq,
+             detail::kMeasurementFixed + p.n_channels * kMeasurementChannelBytes, &f, &w)) {
     return kTooSmall;
   }
   w.u8(p.n_channels);
@@ -136,7 +137,8 @@ EncodeResult encode(const Ephemeris& p, std::uint16_t seq, std::uint8_t* out, st
   return finish(&w, f.total);
 }
 
-EncodeResult encode(const AttitudeReference& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
+EncodeResult encode(const AttitudeReference& p, std::uint16_t seq, std::uint8_t* out,
+                    std::size_t cap) {
   if (!time_ok(p.time)) {
     return kInvalid;
   }
@@ -191,7 +193,8 @@ EncodeResult encode(const TmLos& p, std::uint16_t seq, std::uint8_t* out, std::s
   }
   Writer w{};
   Frame f{out, cap, 0};
-  if (!begin(Apid::TmLos, p.time, seq, detail::kLosFixed + p.n_channels * kLosChannelBytes, &f, &w)) {
+  if (!begin(Apid::TmLos, p.time, seq, detail::kLosFixed + p.n_channels * kLosChannelBytes, &f,
+             &w)) {
     return kTooSmall;
   }
   w.u8(p.n_channels);

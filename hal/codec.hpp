@@ -24,7 +24,8 @@ constexpr std::size_t kCrcBytes = 2;
 constexpr std::size_t kMeasurementChannelBytes = 60;
 constexpr std::size_t kLosChannelBytes = 50;
 // The longest packet of any APID (a 12-channel MEASUREMENT).
-constexpr std::size_t kMaxPacketBytes = kHeaderBytes + 2 + kMaxChannels * kMeasurementChannelBytes + kCrcBytes;
+constexpr std::size_t kMaxPacketBytes =
+    kHeaderBytes + 2 + kMaxChannels * kMeasurementChannelBytes + kCrcBytes;
 
 struct [[nodiscard]] EncodeResult {
   HalStatus status;
@@ -37,7 +38,8 @@ struct [[nodiscard]] EncodeResult {
 EncodeResult encode(const Measurement& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap);
 EncodeResult encode(const Navigation& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap);
 EncodeResult encode(const Ephemeris& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap);
-EncodeResult encode(const AttitudeReference& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap);
+EncodeResult encode(const AttitudeReference& p, std::uint16_t seq, std::uint8_t* out,
+                    std::size_t cap);
 EncodeResult encode(const Telecommand& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap);
 EncodeResult encode(const TmAttitude& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap);
 EncodeResult encode(const TmLos& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap);

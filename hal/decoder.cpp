@@ -25,7 +25,8 @@ void bump(std::uint32_t* c) {
 
 // Primary-header checks on the first 6 bytes. On success *total is the
 // packet length and *index the APID's table index.
-DecodeStatus check_header(const std::uint8_t* b, ApidMask mask, std::size_t* total, std::size_t* index) {
+DecodeStatus check_header(const std::uint8_t* b, ApidMask mask, std::size_t* total,
+                          std::size_t* index) {
   const auto word0 = static_cast<std::uint16_t>((b[0] << 8U) | b[1]);
   const auto word1 = static_cast<std::uint16_t>((b[2] << 8U) | b[3]);
   const auto length = static_cast<std::uint16_t>((b[4] << 8U) | b[5]);
@@ -174,8 +175,8 @@ DecodeStatus parse_navigation(Reader* r, Navigation* m) {
   if (!all_finite(m->position_m) || !all_finite(m->velocity_mps)) {
     return DecodeStatus::NotFinite;
   }
-  if ((m->valid & static_cast<std::uint8_t>(~kNavValidMask)) != 0U || !all_within(m->position_m, 1e8) ||
-      !all_within(m->velocity_mps, 2e4)) {
+  if ((m->valid & static_cast<std::uint8_t>(~kNavValidMask)) != 0U ||
+      !all_within(m->position_m, 1e8) || !all_within(m->velocity_mps, 2e4)) {
     return DecodeStatus::ValueOutOfRange;
   }
   return DecodeStatus::Accepted;
@@ -214,8 +215,9 @@ DecodeStatus parse_ephemeris(Reader* r, Ephemeris* m) {
                   m->sqrt_a <= 1e4 && m->e >= 0.0 && m->e < 1.0 && std::fabs(m->i0) <= kTwoPi &&
                   std::fabs(m->omega0) <= kTwoPi && std::fabs(m->omega) <= kTwoPi &&
                   std::fabs(m->m0) <= kTwoPi && std::fabs(m->omega_dot) <= 1e-5 &&
-                  std::fabs(m->delta_n) <= 1e-5 && std::fabs(m->idot) <= 1e-5 && std::fabs(m->cuc) <= 1e-3 &&
-                  std::fabs(m->cus) <= 1e-3 && std::fabs(m->cic) <= 1e-3 && std::fabs(m->cis) <= 1e-3 &&
+                  std::fabs(m->delta_n) <= 1e-5 && std::fabs(m->idot) <= 1e-5 &&
+                  std::fabs(m->cuc) <= 1e-3 && std::fabs(m->cus) <= 1e-3 &&
+                  std::fabs(m->cic) <= 1e-3 && std::fabs(m->cis) <= 1e-3 &&
                   std::fabs(m->crc) <= 2000.0 && std::fabs(m->crs) <= 2000.0;
   return ok ? DecodeStatus::Accepted : DecodeStatus::ValueOutOfRange;
 }
@@ -271,11 +273,13 @@ DecodeStatus parse_tm_attitude(Reader* r, TmAttitude* m) {
   if (m->n_sv > kMaxChannels) {
     return DecodeStatus::TooManyChannels;
   }
-  if (!all_finite(m->raw_q) || !all_finite(m->cal_q) || !finite(m->raw_loss) || !finite(m->cal_loss)) {
+  if (!all_finite(m->raw_q) || !all_finite(m->cal_q) || !finite(m->raw_loss) ||
+      !finite(m->cal_loss)) {
     return DecodeStatus::NotFinite;
   }
-  const bool ok = m->mode <= 1U && is_bool(m->raw_valid) && is_bool(m->cal_valid) && m->raw_loss >= 0.0 &&
-                  m->cal_loss >= 0.0 && (m->raw_valid == 0U || is_unit(m->raw_q)) &&
+  const bool ok = m->mode <= 1U && is_bool(m->raw_valid) && is_bool(m->cal_valid) &&
+                  m->raw_loss >= 0.0 && m->cal_loss >= 0.0 &&
+                  (m->raw_valid == 0U || is_unit(m->raw_q)) &&
                   (m->cal_valid == 0U || is_unit(m->cal_q));
   return ok ? DecodeStatus::Accepted : DecodeStatus::ValueOutOfRange;
 }
@@ -323,7 +327,8 @@ DecodeStatus parse_tm_calibration(Reader* r, TmCalibration* m) {
   if (!finite(m->loss) || !finite(m->mu)) {
     return DecodeStatus::NotFinite;
   }
-  const bool ok = m->mode <= 1U && m->state <= static_cast<std::uint8_t>(CalibrationState::Correct) &&
+  const bool ok = m->mode <= 1U &&
+                  m->state <= static_cast<std::uint8_t>(CalibrationState::Correct) &&
                   m->loss >= 0.0 && m->mu >= 0.0;
   return ok ? DecodeStatus::Accepted : DecodeStatus::ValueOutOfRange;
 }
@@ -421,7 +426,8 @@ GpsTime* time_slot(Packet* p) {
 }
 
 // CRC and fields of a candidate whose header passed (index = APID table index).
-DecodeStatus parse_checked(const std::uint8_t* bytes, std::size_t n, std::size_t index, Packet* out) {
+DecodeStatus parse_checked(const std::uint8_t* bytes, std::size_t n, std::size_t index,
+                           Packet* out) {
   const std::uint16_t crc = crc16(bytes, n - kCrcBytes);
   const auto sent = static_cast<std::uint16_t>((bytes[n - 2] << 8U) | bytes[n - 1]);
   if (crc != sent) {
@@ -690,7 +696,8 @@ FeedResult Decoder::feed(const std::uint8_t* data, std::size_t n) {
 }
 
 FeedResult Decoder::flush() {
-  for (std::size_t pass = 0; pass < kMaxPacketBytes + 2U; ++pass) {  // a drop a pass: bounded by the buffer
+  for (std::size_t pass = 0; pass < kMaxPacketBytes + 2U;
+       ++pass) {  // a drop a pass: bounded by the buffer
     const FeedResult r = feed(nullptr, 0);
     if (r.status == DecodeStatus::Accepted || len_ == 0) {
       return r;
@@ -708,7 +715,9 @@ FeedResult Decoder::flush() {
 }
 
 void fill_health_counters(const Decoder& d, TmHealth* h) {
-  auto at = [h](HealthCounter c) -> std::uint32_t& { return h->counters[static_cast<std::size_t>(c)]; };
+  auto at = [h](HealthCounter c) -> std::uint32_t& {
+    return h->counters[static_cast<std::size_t>(c)];
+  };
   at(HealthCounter::AcceptedMeasurement) = d.accepted(Apid::Measurement);
   at(HealthCounter::AcceptedNavigation) = d.accepted(Apid::Navigation);
   at(HealthCounter::AcceptedEphemeris) = d.accepted(Apid::Ephemeris);
@@ -725,7 +734,8 @@ void fill_health_counters(const Decoder& d, TmHealth* h) {
   for (const DecodeStatus r : reasons) {
     field += d.rejections(r);
   }
-  at(HealthCounter::RejectedField) = field > 0xFFFFFFFFU ? 0xFFFFFFFFU : static_cast<std::uint32_t>(field);
+  at(HealthCounter::RejectedField) =
+      field > 0xFFFFFFFFU ? 0xFFFFFFFFU : static_cast<std::uint32_t>(field);
   at(HealthCounter::RejectedTime) = d.rejections(DecodeStatus::TimeNotIncreasing);
   at(HealthCounter::BytesDiscarded) = d.bytes_discarded();
 }

@@ -31,20 +31,20 @@
 
 namespace gpsatt::hal {
 
-enum class [[nodiscard]] DecodeStatus : std::uint8_t {
-  NeedMore = 0,  // every byte given was consumed, no packet completed
-  Accepted,      // packet() holds a new checked packet
-  // Rejection reasons (each with its counter, rejections()):
-  BadHeader,          // version != 0, wrong type for the APID, no secondary header, not unsegmented
-  UnknownApid,        // not an APID of the ICD, or not accepted on this link
-  BadLength,          // data length outside the APID's range, or not matching the content count
-  CrcMismatch,        // the trailer does not match
-  PrnOutOfRange,      // a PRN outside 1..32
-  DuplicatePrn,       // the same PRN twice in one packet
-  TooManyChannels,    // a channel count above 12
-  NotFinite,          // a NaN or infinity
-  ValueOutOfRange,    // an absurd value (ICD section 5 limits), non-zero reserved bits
-  TimeNotIncreasing,  // time tag backwards (or repeated where the APID forbids it)
+enum class [[nodiscard]] DecodeStatus : std::uint8_t{
+    NeedMore = 0,  // every byte given was consumed, no packet completed
+    Accepted,      // packet() holds a new checked packet
+    // Rejection reasons (each with its counter, rejections()):
+    BadHeader,        // version != 0, wrong type for the APID, no secondary header, not unsegmented
+    UnknownApid,      // not an APID of the ICD, or not accepted on this link
+    BadLength,        // data length outside the APID's range, or not matching the content count
+    CrcMismatch,      // the trailer does not match
+    PrnOutOfRange,    // a PRN outside 1..32
+    DuplicatePrn,     // the same PRN twice in one packet
+    TooManyChannels,  // a channel count above 12
+    NotFinite,        // a NaN or infinity
+    ValueOutOfRange,  // an absurd value (ICD section 5 limits), non-zero reserved bits
+    TimeNotIncreasing,  // time tag backwards (or repeated where the APID forbids it)
 };
 
 constexpr std::size_t kRejectReasons = 10;  // BadHeader .. TimeNotIncreasing
@@ -62,8 +62,9 @@ struct FeedResult {
 // Which APIDs a decoder accepts (a bit per apid_index()).
 using ApidMask = std::uint16_t;
 ApidMask apid_bit(Apid a);
-ApidMask receiver_and_ground_mask();  // MEASUREMENT NAVIGATION EPHEMERIS ATTITUDE_REFERENCE TELECOMMAND
-ApidMask telemetry_mask();            // the five TM APIDs
+ApidMask
+receiver_and_ground_mask();  // MEASUREMENT NAVIGATION EPHEMERIS ATTITUDE_REFERENCE TELECOMMAND
+ApidMask telemetry_mask();   // the five TM APIDs
 ApidMask all_apids_mask();
 
 class Decoder {

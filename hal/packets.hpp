@@ -14,12 +14,12 @@ namespace gpsatt::hal {
 
 // ---------------------------------------------------------------- capacities
 
-constexpr std::size_t kMaxChannels = 12;    // receiver tracking channels
-constexpr std::uint8_t kMaxPrn = 32;        // PRN 1..32
-constexpr std::size_t kAntennas = 4;        // master 0 + slaves 1..3
-constexpr std::size_t kBaselines = 3;       // slave minus master
-constexpr std::size_t kMaxEventArgs = 4;    // numeric arguments of one event
-constexpr std::size_t kHealthCounters = 16; // see HealthCounter
+constexpr std::size_t kMaxChannels = 12;     // receiver tracking channels
+constexpr std::uint8_t kMaxPrn = 32;         // PRN 1..32
+constexpr std::size_t kAntennas = 4;         // master 0 + slaves 1..3
+constexpr std::size_t kBaselines = 3;        // slave minus master
+constexpr std::size_t kMaxEventArgs = 4;     // numeric arguments of one event
+constexpr std::size_t kHealthCounters = 16;  // see HealthCounter
 constexpr std::uint8_t kMinHiddenUnits = 1;
 constexpr std::uint8_t kMaxHiddenUnits = 40;
 
@@ -63,20 +63,20 @@ constexpr bool operator<(const GpsTime& a, const GpsTime& b) {
 
 // ---------------------------------------------------------------- receiver -> flight
 
-constexpr std::uint8_t kChannelTracking = 0x01;            // carrier locked on all antennas
-constexpr std::uint8_t kChannelAmbiguityResolved = 0x02;   // integer ambiguities fixed
-constexpr std::uint8_t kChannelFlagsMask = 0x03;           // other bits must be zero
+constexpr std::uint8_t kChannelTracking = 0x01;           // carrier locked on all antennas
+constexpr std::uint8_t kChannelAmbiguityResolved = 0x02;  // integer ambiguities fixed
+constexpr std::uint8_t kChannelFlagsMask = 0x03;          // other bits must be zero
 
 struct MeasurementChannel {
   std::uint8_t prn = 0;          // 1..32
   std::uint8_t flags = 0;        // kChannelTracking | kChannelAmbiguityResolved
   std::uint8_t cycle_slips = 0;  // count since the channel started tracking (wraps at 255)
-  std::array<double, kAntennas> cn0_dbhz{};            // per antenna 0..3, dB-Hz, [0, 100]
-  std::array<double, kBaselines> sd_cycles{};          // antenna k minus antenna 0, k = 1..3, cycles
+  std::array<double, kAntennas> cn0_dbhz{};    // per antenna 0..3, dB-Hz, [0, 100]
+  std::array<double, kBaselines> sd_cycles{};  // antenna k minus antenna 0, k = 1..3, cycles
 };
 
 struct Measurement {
-  GpsTime time;  // the epoch of the carrier phases
+  GpsTime time;                 // the epoch of the carrier phases
   std::uint8_t n_channels = 0;  // 0..12
   std::array<MeasurementChannel, kMaxChannels> channels{};
 };
@@ -87,35 +87,35 @@ constexpr std::uint8_t kNavValidMask = 0x03;
 
 struct Navigation {
   GpsTime time;
-  std::uint8_t valid = 0;                  // kNavPositionValid | kNavVelocityValid
-  std::array<double, 3> position_m{};      // receiver antenna 0, ECEF (WGS 84), m
-  std::array<double, 3> velocity_mps{};    // ECEF, m/s
+  std::uint8_t valid = 0;                // kNavPositionValid | kNavVelocityValid
+  std::array<double, 3> position_m{};    // receiver antenna 0, ECEF (WGS 84), m
+  std::array<double, 3> velocity_mps{};  // ECEF, m/s
 };
 
 // One PRN's broadcast Keplerian set (IS-GPS-200 subframes 2 and 3), angles
 // converted from semicircles to radians.
 struct Ephemeris {
-  GpsTime time;               // when the receiver collected the set
-  std::uint8_t prn = 0;       // 1..32
-  std::uint8_t health = 0;    // 6-bit SV health, 0 = healthy (0..63)
-  std::uint8_t iode = 0;      // issue of data, ephemeris
-  std::uint16_t toe_week = 0; // GPS week of toe (full week number, not mod 1024)
-  double toe_s = 0.0;         // time of ephemeris, s of week, [0, 604800)
-  double sqrt_a = 0.0;        // sqrt(m), (0, 10000]
-  double e = 0.0;             // eccentricity, [0, 1)
-  double i0 = 0.0;            // inclination at toe, rad
-  double omega0 = 0.0;        // longitude of ascending node at weekly epoch, rad
-  double omega_dot = 0.0;     // rate of right ascension, rad/s
-  double omega = 0.0;         // argument of perigee, rad
-  double m0 = 0.0;            // mean anomaly at toe, rad
-  double delta_n = 0.0;       // mean motion difference, rad/s
-  double idot = 0.0;          // rate of inclination, rad/s
-  double cuc = 0.0;           // rad
-  double cus = 0.0;           // rad
-  double crc = 0.0;           // m
-  double crs = 0.0;           // m
-  double cic = 0.0;           // rad
-  double cis = 0.0;           // rad
+  GpsTime time;                // when the receiver collected the set
+  std::uint8_t prn = 0;        // 1..32
+  std::uint8_t health = 0;     // 6-bit SV health, 0 = healthy (0..63)
+  std::uint8_t iode = 0;       // issue of data, ephemeris
+  std::uint16_t toe_week = 0;  // GPS week of toe (full week number, not mod 1024)
+  double toe_s = 0.0;          // time of ephemeris, s of week, [0, 604800)
+  double sqrt_a = 0.0;         // sqrt(m), (0, 10000]
+  double e = 0.0;              // eccentricity, [0, 1)
+  double i0 = 0.0;             // inclination at toe, rad
+  double omega0 = 0.0;         // longitude of ascending node at weekly epoch, rad
+  double omega_dot = 0.0;      // rate of right ascension, rad/s
+  double omega = 0.0;          // argument of perigee, rad
+  double m0 = 0.0;             // mean anomaly at toe, rad
+  double delta_n = 0.0;        // mean motion difference, rad/s
+  double idot = 0.0;           // rate of inclination, rad/s
+  double cuc = 0.0;            // rad
+  double cus = 0.0;            // rad
+  double crc = 0.0;            // m
+  double crs = 0.0;            // m
+  double cic = 0.0;            // rad
+  double cis = 0.0;            // rad
 };
 
 // ---------------------------------------------------------------- ground -> flight
@@ -140,10 +140,10 @@ enum class CalibrationMode : std::uint8_t {
 };
 
 struct Telecommand {
-  GpsTime time;           // release time of the command
+  GpsTime time;  // release time of the command
   Opcode opcode = Opcode::RestartCalibration;
-  std::uint8_t arg = 0;   // opcode's small argument, 0 when unused
-  GpsTime epoch;          // SetInertialEpoch's epoch, zero otherwise
+  std::uint8_t arg = 0;  // opcode's small argument, 0 when unused
+  GpsTime epoch;         // SetInertialEpoch's epoch, zero otherwise
 };
 
 // ---------------------------------------------------------------- flight -> ground
@@ -155,22 +155,22 @@ enum class CalibrationState : std::uint8_t {
 };
 
 struct TmAttitude {
-  GpsTime time;              // the measurement epoch the solution is for
-  std::uint8_t mode = 0;     // CalibrationMode
-  std::uint8_t n_sv = 0;     // channels used, 0..12
-  std::uint8_t raw_valid = 0;            // 0 or 1
-  std::array<double, 4> raw_q{};         // from the uncalibrated LOS, scalar first
-  double raw_loss = 0.0;                 // Wahba loss, >= 0 (0 when not valid)
-  std::uint8_t cal_valid = 0;            // 0 or 1
-  std::array<double, 4> cal_q{};         // from the calibrated LOS
+  GpsTime time;                   // the measurement epoch the solution is for
+  std::uint8_t mode = 0;          // CalibrationMode
+  std::uint8_t n_sv = 0;          // channels used, 0..12
+  std::uint8_t raw_valid = 0;     // 0 or 1
+  std::array<double, 4> raw_q{};  // from the uncalibrated LOS, scalar first
+  double raw_loss = 0.0;          // Wahba loss, >= 0 (0 when not valid)
+  std::uint8_t cal_valid = 0;     // 0 or 1
+  std::array<double, 4> cal_q{};  // from the calibrated LOS
   double cal_loss = 0.0;
 };
 
 struct TmLosChannel {
-  std::uint8_t prn = 0;                  // 1..32
-  std::array<double, 3> raw{};           // body-frame unit LOS from the raw single differences
-  std::uint8_t cal_valid = 0;            // 0 or 1
-  std::array<double, 3> cal{};           // calibrated body-frame unit LOS (zero when not valid)
+  std::uint8_t prn = 0;         // 1..32
+  std::array<double, 3> raw{};  // body-frame unit LOS from the raw single differences
+  std::uint8_t cal_valid = 0;   // 0 or 1
+  std::array<double, 3> cal{};  // calibrated body-frame unit LOS (zero when not valid)
 };
 
 struct TmLos {
@@ -181,22 +181,22 @@ struct TmLos {
 
 struct TmCalibration {
   GpsTime time;
-  std::uint8_t mode = 0;                 // CalibrationMode
-  std::uint8_t state = 0;                // CalibrationState
-  std::uint16_t window_epochs = 0;       // epochs in the calibration window
-  std::uint16_t outer_iteration = 0;     // unknown-attitude outer loop count
-  std::uint16_t lm_iteration = 0;        // Levenberg-Marquardt iterations so far
-  double loss = 0.0;                     // training loss, >= 0
-  double mu = 0.0;                       // LM damping, >= 0
+  std::uint8_t mode = 0;              // CalibrationMode
+  std::uint8_t state = 0;             // CalibrationState
+  std::uint16_t window_epochs = 0;    // epochs in the calibration window
+  std::uint16_t outer_iteration = 0;  // unknown-attitude outer loop count
+  std::uint16_t lm_iteration = 0;     // Levenberg-Marquardt iterations so far
+  double loss = 0.0;                  // training loss, >= 0
+  double mu = 0.0;                    // LM damping, >= 0
 };
 
 enum class Severity : std::uint8_t { Info = 0, Warning = 1, Error = 2, Fatal = 3 };
 
 struct TmEvent {
   GpsTime time;
-  std::uint16_t id = 0;         // hal/events.hpp
-  std::uint8_t severity = 0;    // Severity
-  std::uint8_t n_args = 0;      // 0..4
+  std::uint16_t id = 0;                      // hal/events.hpp
+  std::uint8_t severity = 0;                 // Severity
+  std::uint8_t n_args = 0;                   // 0..4
   std::array<double, kMaxEventArgs> args{};  // unused ones zero
 };
 
@@ -207,15 +207,15 @@ enum class HealthCounter : std::uint8_t {
   AcceptedEphemeris = 2,
   AcceptedAttitudeReference = 3,
   AcceptedTelecommand = 4,
-  RejectedHeader = 5,        // bad version, type, secondary-header flag or sequence flags
+  RejectedHeader = 5,  // bad version, type, secondary-header flag or sequence flags
   RejectedUnknownApid = 6,
   RejectedLength = 7,
   RejectedCrc = 8,
-  RejectedField = 9,         // PRN range, duplicate PRN, channel count, non-finite, absurd value
-  RejectedTime = 10,         // time tag backwards or repeated
-  BytesDiscarded = 11,       // bytes skipped while hunting for a packet
-  CommandsRefused = 12,      // valid telecommands the flight module refused (state)
-  MeasurementsUnused = 13,   // valid measurements the flight module could not use
+  RejectedField = 9,        // PRN range, duplicate PRN, channel count, non-finite, absurd value
+  RejectedTime = 10,        // time tag backwards or repeated
+  BytesDiscarded = 11,      // bytes skipped while hunting for a packet
+  CommandsRefused = 12,     // valid telecommands the flight module refused (state)
+  MeasurementsUnused = 13,  // valid measurements the flight module could not use
   Spare14 = 14,
   Spare15 = 15,
 };

@@ -57,7 +57,8 @@ class RingLink final : public Link {
   // Interrupt side.
   void isr_rx_push(std::uint8_t b) {
     if (!rx_.push(b)) {
-      rx_dropped_.store(rx_dropped_.load(std::memory_order_relaxed) + 1U, std::memory_order_relaxed);
+      rx_dropped_.store(rx_dropped_.load(std::memory_order_relaxed) + 1U,
+                        std::memory_order_relaxed);
     }
   }
   bool isr_tx_pop(std::uint8_t* b) { return tx_.pop(b); }
@@ -82,7 +83,7 @@ class RingLink final : public Link {
       return IoResult{HalStatus::Overflow, 0};
     }
     for (std::size_t i = 0; i < n; ++i) {  // bounded by n <= TxN
-      (void)tx_.push(buf[i]);  // room checked above; single producer
+      (void)tx_.push(buf[i]);              // room checked above; single producer
     }
     return IoResult{HalStatus::Ok, n};
   }

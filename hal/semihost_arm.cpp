@@ -22,17 +22,20 @@ std::int32_t trap(std::uint32_t op, const void* args) {
 class ArmOps final : public SemihostOps {
  public:
   std::int32_t open(const char* path, std::size_t path_len, std::int32_t mode) override {
-    const std::uintptr_t a[3] = {reinterpret_cast<std::uintptr_t>(path), static_cast<std::uintptr_t>(mode),
+    const std::uintptr_t a[3] = {reinterpret_cast<std::uintptr_t>(path),
+                                 static_cast<std::uintptr_t>(mode),
                                  static_cast<std::uintptr_t>(path_len)};
     return trap(kSysOpen, a);
   }
   std::int32_t read(std::int32_t handle, std::uint8_t* buf, std::size_t n) override {
-    const std::uintptr_t a[3] = {static_cast<std::uintptr_t>(handle), reinterpret_cast<std::uintptr_t>(buf),
+    const std::uintptr_t a[3] = {static_cast<std::uintptr_t>(handle),
+                                 reinterpret_cast<std::uintptr_t>(buf),
                                  static_cast<std::uintptr_t>(n)};
     return trap(kSysRead, a);
   }
   std::int32_t write(std::int32_t handle, const std::uint8_t* buf, std::size_t n) override {
-    const std::uintptr_t a[3] = {static_cast<std::uintptr_t>(handle), reinterpret_cast<std::uintptr_t>(buf),
+    const std::uintptr_t a[3] = {static_cast<std::uintptr_t>(handle),
+                                 reinterpret_cast<std::uintptr_t>(buf),
                                  static_cast<std::uintptr_t>(n)};
     return trap(kSysWrite, a);
   }

@@ -13,7 +13,8 @@ HalStatus SemihostFileLink::open(SemihostOps* ops, const char* path, Access acce
   if (len == 0 || len > kMaxPath) {
     return HalStatus::InvalidArgument;
   }
-  const std::int32_t mode = (access == Access::Read) ? kSemihostModeReadBinary : kSemihostModeWriteBinary;
+  const std::int32_t mode =
+      (access == Access::Read) ? kSemihostModeReadBinary : kSemihostModeWriteBinary;
   const std::int32_t h = ops->open(path, len, mode);
   if (h < 0) {
     return HalStatus::IoError;

@@ -7,15 +7,15 @@
 namespace gpsatt::hal {
 
 // Result of an encoder, link or clock call.
-enum class [[nodiscard]] HalStatus : std::uint8_t {
-  Ok = 0,
-  BufferTooSmall,   // the output buffer cannot hold the packet
-  InvalidArgument,  // a count beyond its capacity, an unknown APID or opcode
-  WouldBlock,       // nothing available now (a link read), try later
-  EndOfStream,      // the other end closed / the file ended
-  IoError,          // the underlying device failed
-  Overflow,         // a ring buffer was full: bytes were dropped (counted)
-  NotReady,         // no time yet (clock), link not open
+enum class [[nodiscard]] HalStatus : std::uint8_t{
+    Ok = 0,
+    BufferTooSmall,   // the output buffer cannot hold the packet
+    InvalidArgument,  // a count beyond its capacity, an unknown APID or opcode
+    WouldBlock,       // nothing available now (a link read), try later
+    EndOfStream,      // the other end closed / the file ended
+    IoError,          // the underlying device failed
+    Overflow,         // a ring buffer was full: bytes were dropped (counted)
+    NotReady,         // no time yet (clock), link not open
 };
 
 constexpr const char* hal_status_name(HalStatus s) {

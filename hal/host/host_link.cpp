@@ -127,7 +127,8 @@ bool expired(Clock::time_point start, int timeout_ms) {
 }
 
 // Connects a stream socket, retrying while the listener is not there yet.
-int connect_retry(int family, const sockaddr* addr, socklen_t len, int timeout_ms, std::string* error) {
+int connect_retry(int family, const sockaddr* addr, socklen_t len, int timeout_ms,
+                  std::string* error) {
   const auto start = Clock::now();
   for (;;) {  // ends at the timeout
     const int s = socket(family, SOCK_STREAM | SOCK_CLOEXEC, 0);
@@ -232,7 +233,8 @@ class PtyListener final : public Listener {
 
 // ---- HostLink
 
-HostLink::HostLink(int fd, bool own, const LinkOptions& options) : fd_(fd), own_(own), options_(options) {
+HostLink::HostLink(int fd, bool own, const LinkOptions& options)
+    : fd_(fd), own_(own), options_(options) {
   struct stat st {};
   is_socket_ = fstat(fd_, &st) == 0 && S_ISSOCK(st.st_mode);
 }
@@ -291,7 +293,9 @@ IoResult HostLink::write(const std::uint8_t* buf, std::size_t n) {
       }
       continue;
     }
-    return {(w < 0 && (errno == EPIPE || errno == EIO)) ? HalStatus::EndOfStream : HalStatus::IoError, done};
+    return {
+        (w < 0 && (errno == EPIPE || errno == EIO)) ? HalStatus::EndOfStream : HalStatus::IoError,
+        done};
   }
   return {HalStatus::Ok, done};
 }
@@ -322,7 +326,8 @@ OpenResult open_link(const std::string& spec, Access access, const LinkOptions& 
   if (s.kind == "fd") {
     const int fd = static_cast<int>(s.number);
     if (fcntl(fd, F_GETFD) < 0) {
-      return {nullptr, "link '" + spec + "': file descriptor " + std::to_string(fd) + " is not open"};
+      return {nullptr,
+              "link '" + spec + "': file descriptor " + std::to_string(fd) + " is not open"};
     }
     return {std::make_unique<HostLink>(fd, false, options), ""};
   }
@@ -405,7 +410,8 @@ ListenResult listen_link(const std::string& spec, const LinkOptions& options) {
     }
     const int fd = socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
     const sockaddr_un a = unix_address(s.path);
-    if (fd < 0 || bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof(a)) != 0 || listen(fd, 1) != 0) {
+    if (fd < 0 || bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof(a)) != 0 ||
+        listen(fd, 1) != 0) {
       const std::string e = errno_text();
       if (fd >= 0) {
         close(fd);

@@ -24,8 +24,8 @@ namespace gpsatt::hal::host {
 enum class Access : std::uint8_t { Read, Write, ReadWrite };
 
 struct LinkOptions {
-  int read_timeout_ms = 200;      // read() waits at most this for the first byte
-  int connect_timeout_ms = 10000; // connect / accept retry bound
+  int read_timeout_ms = 200;       // read() waits at most this for the first byte
+  int connect_timeout_ms = 10000;  // connect / accept retry bound
 };
 
 class HostLink : public Link {

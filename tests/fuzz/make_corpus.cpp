@@ -63,7 +63,8 @@ int main(int argc, char** argv) {
       for (std::size_t i = 0; i < test::kSampleCount; ++i) {
         test::make_sample(i, 1000.0 + 300.0 * k, &p);
         append(&v, p);
-        for (int g = 0; g < 3; ++g) v.push_back(static_cast<std::uint8_t>(rng.next() >> 56));
+        for (int g = 0; g < 3; ++g)
+          v.push_back(static_cast<std::uint8_t>(rng.next() >> 56));
       }
     }
     ok = ok && save(dir, "mixed_stream_with_garbage.bin", v);

@@ -18,13 +18,15 @@ void make_measurement(std::uint8_t n, double second, Packet* out) {
   for (std::size_t i = 0; i < n && i < kMaxChannels; ++i) {
     MeasurementChannel& c = m.channels[i];
     c.prn = static_cast<std::uint8_t>(3 + 2 * i);
-    c.flags = static_cast<std::uint8_t>(kChannelTracking | (i % 2 == 0 ? kChannelAmbiguityResolved : 0));
+    c.flags =
+        static_cast<std::uint8_t>(kChannelTracking | (i % 2 == 0 ? kChannelAmbiguityResolved : 0));
     c.cycle_slips = static_cast<std::uint8_t>(i);
     for (std::size_t a = 0; a < kAntennas; ++a) {
       c.cn0_dbhz[a] = 40.0 + static_cast<double>(a) / 3.0 + static_cast<double>(i) * 0.1;
     }
     for (std::size_t b = 0; b < kBaselines; ++b) {
-      c.sd_cycles[b] = (static_cast<double>(b) - 1.0) * 2.5 + static_cast<double>(i) / 7.0 - 1.0 / 3.0;
+      c.sd_cycles[b] =
+          (static_cast<double>(b) - 1.0) * 2.5 + static_cast<double>(i) / 7.0 - 1.0 / 3.0;
     }
   }
   out->body.measurement = m;

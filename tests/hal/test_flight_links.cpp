@@ -167,7 +167,7 @@ TEST(SemihostFileLink, WritesTelemetryAndReportsAShortWrite) {
   const std::uint8_t msg[40] = {1, 2, 3};
   CHECK_TRUE(link.write(msg, 40).ok());
   UNSIGNED_LONGS_EQUAL(40, fake.size);
-  CHECK(link.write(msg, 40).status == HalStatus::IoError);  // only 24 bytes of room left
+  CHECK(link.write(msg, 40).status == HalStatus::IoError);     // only 24 bytes of room left
   CHECK(link.read(nullptr, 0).status == HalStatus::NotReady);  // a write-only link
 }
 
@@ -226,7 +226,8 @@ TEST_GROUP(Events){};
 
 TEST(Events, HaveTextAndUnknownIdsSaySo) {
   STRCMP_EQUAL("boot", event_text(1));
-  STRCMP_EQUAL("training converged", event_text(static_cast<std::uint16_t>(EventId::TrainingConverged)));
+  STRCMP_EQUAL("training converged",
+               event_text(static_cast<std::uint16_t>(EventId::TrainingConverged)));
   STRCMP_EQUAL("unknown", event_text(0));
   STRCMP_EQUAL("unknown", event_text(999));
 }

@@ -42,7 +42,8 @@ std::size_t read_n(Link& link, std::uint8_t* buf, std::size_t n) {
   return got;
 }
 
-const std::uint8_t kMsg[] = {0x08, 0x10, 0xC0, 0x00, 0x00, 0x0D, 0xFF, 0x00, 0x7F, 0x80, 0x0A, 0x0D};
+const std::uint8_t kMsg[] = {0x08, 0x10, 0xC0, 0x00, 0x00, 0x0D,
+                             0xFF, 0x00, 0x7F, 0x80, 0x0A, 0x0D};
 
 // Sends kMsg from a to b and checks it arrives intact.
 void check_carries(Link& a, Link& b) {
@@ -165,9 +166,21 @@ TEST(HostLink, ConnectGivesUpWhenNobodyListens) {
 }
 
 TEST(HostLink, RefusesEveryBadSpecWithOneClearLine) {
-  const char* bad[] = {"",          "bogus",         "serial:/dev/ttyS0", "file:",           "fd:",
-                       "fd:-1",     "fd:abc",        "fd:99999",          "tcp:10.0.0.1:80", "tcp:localhost:80",
-                       "tcp:127.0.0.1:0", "tcp:127.0.0.1:70000", "tcp:127.0.0.1:", "unix:",  "file:/nonexistent/dir/x"};
+  const char* bad[] = {"",
+                       "bogus",
+                       "serial:/dev/ttyS0",
+                       "file:",
+                       "fd:",
+                       "fd:-1",
+                       "fd:abc",
+                       "fd:99999",
+                       "tcp:10.0.0.1:80",
+                       "tcp:localhost:80",
+                       "tcp:127.0.0.1:0",
+                       "tcp:127.0.0.1:70000",
+                       "tcp:127.0.0.1:",
+                       "unix:",
+                       "file:/nonexistent/dir/x"};
   for (const char* spec : bad) {
     OpenResult r = open_link(spec, Access::Read, quick());
     CHECK_TRUE(r.link == nullptr);

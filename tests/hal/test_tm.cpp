@@ -24,7 +24,8 @@ std::vector<std::string> lines(const std::string& path) {
   std::ifstream f(path);
   std::vector<std::string> out;
   std::string l;
-  while (std::getline(f, l)) out.push_back(l);
+  while (std::getline(f, l))
+    out.push_back(l);
   return out;
 }
 
@@ -32,7 +33,8 @@ std::vector<std::string> fields(const std::string& line) {
   std::vector<std::string> out;
   std::stringstream s(line);
   std::string f;
-  while (std::getline(s, f, ',')) out.push_back(f);
+  while (std::getline(s, f, ','))
+    out.push_back(f);
   return out;
 }
 
@@ -91,8 +93,10 @@ TEST(TelemetryCsv, WritesOneRowPerPacketWithTheContractColumns) {
 
   const auto att = lines(opt.out_dir + "/attitude.csv");
   UNSIGNED_LONGS_EQUAL(4, att.size());
-  const std::string contract = "t_s,mode,n_sv,raw_valid,raw_qw,raw_qx,raw_qy,raw_qz,cal_valid,cal_qw,cal_qx,cal_qy,cal_qz";
-  STRCMP_EQUAL(contract.c_str(), att[0].substr(0, contract.size()).c_str());  // extra columns only after
+  const std::string contract =
+      "t_s,mode,n_sv,raw_valid,raw_qw,raw_qx,raw_qy,raw_qz,cal_valid,cal_qw,cal_qx,cal_qy,cal_qz";
+  STRCMP_EQUAL(contract.c_str(),
+               att[0].substr(0, contract.size()).c_str());  // extra columns only after
   auto f = fields(att[2]);
   STRCMP_EQUAL("300.5", f[0].c_str());  // 300 s + the sample's 0.5 s offset
   STRCMP_EQUAL("unknown", f[1].c_str());
@@ -132,7 +136,8 @@ TEST(TelemetryCsv, RandomBytesGiveEmptyTablesAndZeroAccepted) {
   TempDir dir;
   std::vector<std::uint8_t> junk(200000);
   test::Rng rng{99};
-  for (auto& b : junk) b = static_cast<std::uint8_t>(rng.next() >> 40);
+  for (auto& b : junk)
+    b = static_cast<std::uint8_t>(rng.next() >> 40);
   write_file(dir.path + "/junk.bin", junk);
   gpsatt::tm::TmOptions opt;
   opt.input = dir.path + "/junk.bin";

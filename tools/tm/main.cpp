@@ -34,12 +34,14 @@ int main(int argc, char** argv) {
       opt.out_dir = argv[++i];
     } else if (a == "--epoch-week" && has_value) {
       double w = 0;
-      if (!parse_double(argv[++i], &w) || w < 0 || w > 65535 || w != static_cast<double>(static_cast<int>(w))) {
+      if (!parse_double(argv[++i], &w) || w < 0 || w > 65535 ||
+          w != static_cast<double>(static_cast<int>(w))) {
         return usage("--epoch-week must be a whole GPS week 0..65535");
       }
       opt.epoch_week = static_cast<std::uint16_t>(w);
     } else if (a == "--epoch-tow" && has_value) {
-      if (!parse_double(argv[++i], &opt.epoch_tow_s) || !(opt.epoch_tow_s >= 0 && opt.epoch_tow_s < 604800)) {
+      if (!parse_double(argv[++i], &opt.epoch_tow_s) ||
+          !(opt.epoch_tow_s >= 0 && opt.epoch_tow_s < 604800)) {
         return usage("--epoch-tow must be seconds of week in [0, 604800)");
       }
     } else if (a == "-h" || a == "--help") {

@@ -50,11 +50,22 @@ const char* severity_text(std::uint8_t s) {
   return "unknown";
 }
 
-const char* kHealthNames[hal::kHealthCounters] = {
-    "accepted_measurement", "accepted_navigation", "accepted_ephemeris", "accepted_attitude_reference",
-    "accepted_telecommand", "rejected_header",     "rejected_unknown_apid", "rejected_length",
-    "rejected_crc",         "rejected_field",      "rejected_time",       "bytes_discarded",
-    "commands_refused",     "measurements_unused", "spare14",             "spare15"};
+const char* kHealthNames[hal::kHealthCounters] = {"accepted_measurement",
+                                                  "accepted_navigation",
+                                                  "accepted_ephemeris",
+                                                  "accepted_attitude_reference",
+                                                  "accepted_telecommand",
+                                                  "rejected_header",
+                                                  "rejected_unknown_apid",
+                                                  "rejected_length",
+                                                  "rejected_crc",
+                                                  "rejected_field",
+                                                  "rejected_time",
+                                                  "bytes_discarded",
+                                                  "commands_refused",
+                                                  "measurements_unused",
+                                                  "spare14",
+                                                  "spare15"};
 
 struct Outputs {
   std::ofstream attitude, los, calibration, events, health;
@@ -62,17 +73,21 @@ struct Outputs {
 
 class Writer {
  public:
-  Writer(Outputs* o, std::uint16_t week, std::int64_t tow_ns) : o_(o), week_(week), tow_ns_(tow_ns) {}
+  Writer(Outputs* o, std::uint16_t week, std::int64_t tow_ns)
+      : o_(o), week_(week), tow_ns_(tow_ns) {}
 
   void write(const hal::Packet& p) {
     const std::string t = seconds_text(hal::packet_time(p), week_, tow_ns_);
     switch (p.apid) {
       case hal::Apid::TmAttitude: {
         const hal::TmAttitude& a = p.body.tm_attitude;
-        o_->attitude << t << ',' << mode_text(a.mode) << ',' << unsigned(a.n_sv) << ',' << unsigned(a.raw_valid);
-        for (double q : a.raw_q) o_->attitude << ',' << num(q);
+        o_->attitude << t << ',' << mode_text(a.mode) << ',' << unsigned(a.n_sv) << ','
+                     << unsigned(a.raw_valid);
+        for (double q : a.raw_q)
+          o_->attitude << ',' << num(q);
         o_->attitude << ',' << unsigned(a.cal_valid);
-        for (double q : a.cal_q) o_->attitude << ',' << num(q);
+        for (double q : a.cal_q)
+          o_->attitude << ',' << num(q);
         o_->attitude << ',' << num(a.raw_loss) << ',' << num(a.cal_loss) << '\n';
         break;
       }
@@ -81,25 +96,28 @@ class Writer {
         for (std::size_t i = 0; i < l.n_channels && i < hal::kMaxChannels; ++i) {
           const hal::TmLosChannel& c = l.channels[i];
           o_->los << t << ',' << unsigned(c.prn);
-          for (double v : c.raw) o_->los << ',' << num(v);
+          for (double v : c.raw)
+            o_->los << ',' << num(v);
           o_->los << ',' << unsigned(c.cal_valid);
-          for (double v : c.cal) o_->los << ',' << num(v);
+          for (double v : c.cal)
+            o_->los << ',' << num(v);
           o_->los << '\n';
         }
         break;
       }
       case hal::Apid::TmCalibration: {
         const hal::TmCalibration& c = p.body.tm_calibration;
-        o_->calibration << t << ',' << mode_text(c.mode) << ',' << state_text(c.state) << ',' << c.window_epochs
-                        << ',' << c.outer_iteration << ',' << c.lm_iteration << ',' << num(c.loss) << ','
-                        << num(c.mu) << '\n';
+        o_->calibration << t << ',' << mode_text(c.mode) << ',' << state_text(c.state) << ','
+                        << c.window_epochs << ',' << c.outer_iteration << ',' << c.lm_iteration
+                        << ',' << num(c.loss) << ',' << num(c.mu) << '\n';
         break;
       }
       case hal::Apid::TmEvent: {
         const hal::TmEvent& e = p.body.tm_event;
         // The text carries the arguments after a colon, space separated: no
         // commas, so the field needs no quoting.
-        o_->events << t << ',' << severity_text(e.severity) << ',' << e.id << ',' << hal::event_text(e.id);
+        o_->events << t << ',' << severity_text(e.severity) << ',' << e.id << ','
+                   << hal::event_text(e.id);
         for (std::size_t i = 0; i < e.n_args && i < hal::kMaxEventArgs; ++i) {
           o_->events << (i == 0 ? ": " : " ") << num(e.args[i]);
         }
@@ -109,7 +127,8 @@ class Writer {
       case hal::Apid::TmHealth: {
         const hal::TmHealth& h = p.body.tm_health;
         o_->health << t;
-        for (std::uint32_t c : h.counters) o_->health << ',' << c;
+        for (std::uint32_t c : h.counters)
+          o_->health << ',' << c;
         o_->health << '\n';
         break;
       }
@@ -126,20 +145,26 @@ class Writer {
 
 }  // namespace
 
-std::string seconds_text(const hal::GpsTime& t, std::uint16_t epoch_week, std::int64_t epoch_tow_ns) {
+std::string seconds_text(const hal::GpsTime& t, std::uint16_t epoch_week,
+                         std::int64_t epoch_tow_ns) {
   const std::int64_t week_ns = static_cast<std::int64_t>(hal::kNanosecondsPerWeek);
   const std::int64_t d = (static_cast<std::int64_t>(t.week) - epoch_week) * week_ns +
                          (static_cast<std::int64_t>(t.tow_ns) - epoch_tow_ns);
   const std::uint64_t a = d < 0 ? static_cast<std::uint64_t>(-d) : static_cast<std::uint64_t>(d);
   char b[48];
-  std::snprintf(b, sizeof(b), "%s%" PRIu64 ".%09" PRIu64, d < 0 ? "-" : "", static_cast<std::uint64_t>(a / 1000000000U), static_cast<std::uint64_t>(a % 1000000000U));
+  std::snprintf(b, sizeof(b), "%s%" PRIu64 ".%09" PRIu64, d < 0 ? "-" : "",
+                static_cast<std::uint64_t>(a / 1000000000U),
+                static_cast<std::uint64_t>(a % 1000000000U));
   std::string s = b;
-  while (s.back() == '0') s.pop_back();  // 300.000000000 -> 300
-  if (s.back() == '.') s.pop_back();
+  while (s.back() == '0')
+    s.pop_back();  // 300.000000000 -> 300
+  if (s.back() == '.')
+    s.pop_back();
   return s;
 }
 
-int decode_telemetry_file(const TmOptions& opt, std::ostream& report, TmSummary* summary, std::string* error) {
+int decode_telemetry_file(const TmOptions& opt, std::ostream& report, TmSummary* summary,
+                          std::string* error) {
   hal::host::OpenResult in = hal::host::open_link("file:" + opt.input, hal::host::Access::Read);
   if (!in.link) {
     *error = "cannot read telemetry file " + opt.input + ": " + in.error;
@@ -162,13 +187,15 @@ int decode_telemetry_file(const TmOptions& opt, std::ostream& report, TmSummary*
     *error = "cannot write the CSV files in " + opt.out_dir;
     return 2;
   }
-  o.attitude << "t_s,mode,n_sv,raw_valid,raw_qw,raw_qx,raw_qy,raw_qz,cal_valid,cal_qw,cal_qx,cal_qy,cal_qz,"
+  o.attitude << "t_s,mode,n_sv,raw_valid,raw_qw,raw_qx,raw_qy,raw_qz,cal_valid,cal_qw,cal_qx,cal_"
+                "qy,cal_qz,"
                 "raw_loss,cal_loss\n";
   o.los << "t_s,prn,raw_x,raw_y,raw_z,cal_valid,cal_x,cal_y,cal_z\n";
   o.calibration << "t_s,mode,state,window_epochs,outer_iteration,lm_iteration,loss,mu\n";
   o.events << "t_s,severity,id,text\n";
   o.health << "t_s";
-  for (const char* n : kHealthNames) o.health << ',' << n;
+  for (const char* n : kHealthNames)
+    o.health << ',' << n;
   o.health << '\n';
 
   const auto epoch_tow_ns = static_cast<std::int64_t>(std::llround(opt.epoch_tow_s * 1e9));
@@ -205,16 +232,18 @@ int decode_telemetry_file(const TmOptions& opt, std::ostream& report, TmSummary*
   summary->accepted = dec.accepted_total();
   summary->rejected = dec.rejected_total();
   summary->discarded = dec.bytes_discarded();
-  report << "gpsatt-tm: " << opt.input << ": " << bytes << " bytes, " << summary->accepted << " packets accepted (";
-  const hal::Apid tm[] = {hal::Apid::TmAttitude, hal::Apid::TmLos, hal::Apid::TmCalibration, hal::Apid::TmEvent,
-                          hal::Apid::TmHealth};
+  report << "gpsatt-tm: " << opt.input << ": " << bytes << " bytes, " << summary->accepted
+         << " packets accepted (";
+  const hal::Apid tm[] = {hal::Apid::TmAttitude, hal::Apid::TmLos, hal::Apid::TmCalibration,
+                          hal::Apid::TmEvent, hal::Apid::TmHealth};
   for (std::size_t i = 0; i < 5; ++i) {
     report << (i ? ", " : "") << hal::apid_name(tm[i]) << ' ' << dec.accepted(tm[i]);
   }
   report << "), " << summary->rejected << " rejected";
   bool first = true;
   for (std::size_t i = 0; i < hal::kRejectReasons; ++i) {
-    const auto reason = static_cast<hal::DecodeStatus>(i + static_cast<std::size_t>(hal::DecodeStatus::BadHeader));
+    const auto reason =
+        static_cast<hal::DecodeStatus>(i + static_cast<std::size_t>(hal::DecodeStatus::BadHeader));
     const std::uint32_t n = dec.rejections(reason);
     if (n != 0) {
       report << (first ? " (" : ", ") << hal::decode_status_name(reason) << ' ' << n;

@@ -13,8 +13,8 @@
 namespace gpsatt::tm {
 
 struct TmOptions {
-  std::string input;            // telemetry file
-  std::string out_dir;          // created if missing
+  std::string input;                // telemetry file
+  std::string out_dir;              // created if missing
   std::uint16_t epoch_week = 1134;  // t_s = GPS time - epoch, seconds
   double epoch_tow_s = 0.0;
 };
@@ -29,9 +29,11 @@ struct TmSummary {
 // Decodes opt.input into the CSVs. Returns 0 on success (whatever the
 // file's damage), 2 when the input cannot be read or the outputs written;
 // *error then holds one line. The per-reason report goes to `report`.
-int decode_telemetry_file(const TmOptions& opt, std::ostream& report, TmSummary* summary, std::string* error);
+int decode_telemetry_file(const TmOptions& opt, std::ostream& report, TmSummary* summary,
+                          std::string* error);
 
 // Seconds from the epoch to t, exact to the nanosecond, as text ("-12.5", "300").
-std::string seconds_text(const hal::GpsTime& t, std::uint16_t epoch_week, std::int64_t epoch_tow_ns);
+std::string seconds_text(const hal::GpsTime& t, std::uint16_t epoch_week,
+                         std::int64_t epoch_tow_ns);
 
 }  // namespace gpsatt::tm
