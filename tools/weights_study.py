@@ -216,6 +216,9 @@ def parse_args(argv):
     ap.add_argument("--reuse", action="store_true",
                     help="keep a finished run whose scenario is unchanged (same binaries assumed)")
     ap.add_argument("--keep-going", action="store_true", help="skip a failed run")
+    ap.add_argument("--check", action="store_true",
+                    help="afterwards check the outputs (the CTest test): every PNG, summary.csv "
+                         "complete, finite figures for every axis; exit 1 if not")
     a = ap.parse_args(argv)
     if a.angles and (a.range or a.quick):
         ap.error("--angles, --range and --quick are exclusive")
@@ -349,9 +352,9 @@ def plot_change(path, results, refs, hidden):
         ax.set_ylabel("mean absolute change (dimensionless)")
         ax.grid(True, alpha=0.3)
         ax.axvline(0.0, color="grey", lw=0.6, ls=":")
-        ax.set_ylim(bottom=0.0)
+        ax.set_ylim(0.0, ax.get_ylim()[1] * 1.3)
         if ax.get_legend_handles_labels()[0]:
-            ax.legend(fontsize=8)
+            ax.legend(fontsize=8, loc="upper center", ncol=2)
     fig.suptitle("Change of the network's parameters from their initial values against the "
                  "misalignment angle", fontsize=11)
     fig.tight_layout(rect=(0, 0, 1, 0.93))
@@ -475,7 +478,50 @@ def main(argv):
     if any(not all(v[2]) for v in results.values()):
         print("angle 0: no network accepted (nothing to learn), the identity; excluded")
     say("wrote %s (summary.csv, slopes.csv, weights-*.png)" % args.out)
+    if args.check:
+        problems = check_outputs(args, results, refs, table)
+        for m in problems:
+            say("check failed: " + m)
+        if problems:
+            return 1
+        say("check: every output present and complete")
     return 1 if failed else 0
+
+
+def check_outputs(args, results, refs, table):
+    """What the CTest test asserts: the files exist and hold what was run."""
+    bad = []
+    h = args.hidden
+    pngs = ["weights-%s.png" % a for a in args.axes] + ["weights-change.png"]
+    for f in pngs:
+        path = os.path.join(args.out, f)
+        with open(path, "rb") if os.path.exists(path) else open(os.devnull, "rb") as fh:
+            if fh.read(8) != b"\x89PNG\r\n\x1a\n":
+                bad.append("%s missing or not a PNG" % f)
+    try:
+        with open(os.path.join(args.out, "summary.csv")) as f:
+            rows = list(csv.DictReader(f))
+    except OSError:
+        rows = []
+    per_axis = (len(args.angle_list) + (0 if args.no_init else 1)) * (5 * h + 2)
+    for a in args.axes:
+        n = sum(1 for r in rows if r["axis"] == a)
+        if n != per_axis:
+            bad.append("summary.csv: %d rows for axis %s, expected %d" % (n, a, per_axis))
+        if not any(t[0] == a and all(math.isfinite(x) for k in ("hidden", "output")
+                                     for x in t[2][k]) for t in table):
+            bad.append("no finite figures for axis %s" % a)
+        angs, _, acts = results.get(a, ([], [], []))
+        for ang, act in zip(angs, acts):
+            if act != (ang != 0):
+                bad.append("axis %s, %g arc-minutes: network %s" % (
+                    a, ang, "active at 0" if act else "not accepted"))
+    if not args.no_init and len(refs) != len(args.axes):
+        bad.append("one-step run missing for some axis")
+    if len(refs) > 1 and not all(np.array_equal(r[:3 * h], next(iter(refs.values()))[:3 * h])
+                                 for r in refs.values()):
+        bad.append("the initial hidden layers differ between axes (not deterministic)")
+    return bad
 
 
 if __name__ == "__main__":
