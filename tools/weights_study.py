@@ -467,14 +467,18 @@ def main(argv):
     print("  change = mean |p(angle) - p_init| / |angle|   (p_init: output 0, hidden %s)"
           % ("the initial layer (one-step runs)" if refs else "unknown: --no-init"))
     print("  slope  = mean |least-squares slope of p against the angle|")
+    print("  drift  = hidden slope x 10 arc-minutes / hidden mean|p| (%), and the ratio of the "
+          "two layers' slopes")
+    print("  (the hidden change from p_init does not scale with the angle: docs/weights-study.md)")
     print("axis angles | hidden: change    slope     mean|p| | output: change    slope"
-          "     mean|p| | change out/hid")
+          "     mean|p| | drift %/10'  slope hid/out")
     for axis, used, fig in table:
         hs, hc, hm = fig["hidden"]
         os_, oc, om = fig["output"]
-        ratio = oc / hc if hc > 0 and math.isfinite(hc) else math.nan
-        print("%-4s %6d | %14.4g %9.4g %9.4g | %14.4g %9.4g %9.4g | %14.3g" % (
-            axis, used, hc, hs, hm, oc, os_, om, ratio))
+        drift = 100.0 * hs / 6.0 / hm if hm > 0 else math.nan
+        ratio = hs / os_ if os_ > 0 else math.nan
+        print("%-4s %6d | %14.4g %9.4g %9.4g | %14.4g %9.4g %9.4g | %11.3g  %13.3g" % (
+            axis, used, hc, hs, hm, oc, os_, om, drift, ratio))
     if any(not all(v[2]) for v in results.values()):
         print("angle 0: no network accepted (nothing to learn), the identity; excluded")
     say("wrote %s (summary.csv, slopes.csv, weights-*.png)" % args.out)
