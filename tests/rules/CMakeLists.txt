@@ -49,6 +49,11 @@ set_tests_properties(symbol_audit stack_report symbol_audit_selftest stack_repor
 
 # Target-specific checks (the cortex-m7 footprint) come from the toolchain's
 # own module when it defines one.
+# Everything the rule checks read, as one target: `tools/gpsatt test` builds
+# only this in the host-release tree.
+add_custom_target(gpsatt_rule_subjects)
+add_dependencies(gpsatt_rule_subjects ${flight_targets} gpsatt_rules_bad gpsatt_rules_bad_stack)
+
 if(COMMAND gpsatt_target_rules)
   gpsatt_target_rules()
 endif()
