@@ -5,6 +5,7 @@ Usage:
   scenario_tool.py name FILE              print the run's name ([scenario] name, else the file's stem)
   scenario_tool.py params FILE OUT        write the flight parameter table OUT (TOML, gpsatt-fsw --params)
   scenario_tool.py twin FILE NAME OUT     write OUT: FILE with [scenario] name = NAME and multipath off
+  scenario_tool.py epoch FILE             print the scenario epoch "WEEK SECONDS" (start_gps_week/seconds)
 
 params: [array] baselines_m and line_bias_cycles, [calibration] mode and
 hidden_units from the scenario's [flight] calibration_mode and hidden_units;
@@ -180,6 +181,11 @@ def main(argv):
             print(run_name(argv[2], doc))
         elif len(argv) == 4 and argv[1] == "params":
             params(argv[2], argv[3])
+        elif len(argv) == 3 and argv[1] == "epoch":
+            # The scenario epoch (GPS week, seconds of week): files count time from it.
+            doc, _ = load(argv[2])
+            sc = doc.get("scenario", {})
+            print("%d %s" % (int(sc.get("start_gps_week", 1134)), fmt(float(sc.get("start_gps_seconds", 0.0)))))
         elif len(argv) == 5 and argv[1] == "twin":
             twin(argv[2], argv[3], argv[4])
         else:
