@@ -470,6 +470,17 @@ def run_one(args, case, over):
         subprocess.run([sys.executable, os.path.join(ROOT, "tools/scenario_tool.py"), "twin", scen,
                         case, twin], check=True, timeout=60)
         scen = twin
+    hu = over.get("calibration.hidden_units")
+    if hu is not None:
+        # the simulator sends the scenario's [flight] hidden_units to the flight module by
+        # telecommand at the start of the run (it overrides the parameter file): change it there
+        text = open(scen).read()
+        text, n = re.subn(r"(?m)^hidden_units\s*=.*$", "hidden_units = %d" % hu, text)
+        if n == 0:
+            text += "\n[flight]\nhidden_units = %d\n" % hu
+        scen = os.path.join(d, "scenario-in.toml")
+        with open(scen, "w") as f:
+            f.write(text)
     params = os.path.join(d, "params.toml")
     write_params(scen, over, params)
     b = os.path.join(args.build, "bin")
@@ -542,13 +553,20 @@ def part(d, d0):
 
 
 def table(results, twins):
-    head = ("| run | D before | D after | D0 | mp removed | M before | M after | att RMS after (about mean) "
-            "| att p50 after | twin att RMS | LM it | frames | train / val RMS' | cal-phase D after "
-            "| fsw CPU s | train task max ms |")
-    lines = [head, "|" + " --- |" * (head.count("|") - 1)]
+    """Markdown: one row per run. D, M: totals (arc-minutes) before -> after over the compared epochs;
+    D0 the twin's raw distortion; mp removed = 1 - sqrt(Da^2 - D0^2) / sqrt(Db^2 - D0^2); attitude
+    error RMS after, and about its mean rotation (the constant part, printed as |mean|), the twin's
+    raw attitude RMS and the ratio; train / val: RMS angle of the final network on the training
+    and held-out samples; cal-phase D: the final network's distortion over the calibration phase
+    (the training data) against truth; CPU: the flight process (user + system)."""
+    head = ("| run | D before -> after | D0 | mp part removed | M before -> after | att RMS after "
+            "(about mean; \\|mean\\|) | twin att RMS | ratio (about mean) | att p50 raw -> cal | LM it "
+            "| outer | frames | train / val RMS | cal-phase D after | loss / val loss | fsw CPU s |")
+    lines = [head, "|" + " --- |" * (head.count("|") - 1 - 2)]
     for r in results:
         rep = r.get("report")
         st = r.get("study", {})
+        fs = r.get("fsw", {})
         base = r["case"][:-5] if r["case"].endswith("-nomp") else r["case"]
         tw = twins.get(base)
         d_b = g(rep, "distortion_arcmin", "before", 3)
@@ -558,19 +576,21 @@ def table(results, twins):
         rem = None if pb in (None, 0.0) or pa is None else 100.0 * (1.0 - pa / pb)
         att = st.get("attitude_cal")
         twatt = g(tw, "study", "attitude_raw", "rms") if tw else None
-        tasks = r.get("fsw", {}).get("tasks_us", {})
-        tmax = max([v[1] for k, v in tasks.items()], default=None)
-        lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+        ratio = "-" if not att or not twatt else "%.2f (%.2f)" % (att["rms"] / twatt,
+                                                                  att["rms_about_mean"] / twatt)
+        lines.append("| %s | %s -> %s | %s | %s | %s -> %s | %s | %s | %s | %s -> %s | %s | %s | %s | %s | %s | %s | %s |" % (
             r["tag"], f1(d_b), f1(d_a), f1(d0), f1(rem, "%.0f %%"),
             f1(g(rep, "misalignment_arcmin", "before", 3)), f1(g(rep, "misalignment_arcmin", "after", 3)),
-            "-" if not att else "%.2f (%.2f)" % (att["rms"], att["rms_about_mean"]),
-            f1(g(att, "p50")), f1(twatt), r.get("fsw", {}).get("lm_iterations", "-"),
-            r.get("fsw", {}).get("frames_training", "-"),
+            "-" if not att else "%.2f (%.2f; %.2f)" % (att["rms"], att["rms_about_mean"], att["mean_norm"]),
+            f1(twatt), ratio, f1(g(rep, "attitude_error_arcmin", "before", "p50")),
+            f1(g(rep, "attitude_error_arcmin", "after", "p50")),
+            fs.get("lm_iterations", "-"), fs.get("outer", "-"), fs.get("frames_training", "-"),
             "-" if "trainset" not in st else "%s / %s" % (
                 f1(g(st, "trainset", "net_rms_arcmin", "train")),
                 f1(g(st, "trainset", "net_rms_arcmin", "val"))),
             f1(g(st, "phase_cal", "after_final_net", "distortion", 3)),
-            f1(r.get("fsw_cpu_s"), "%.1f"), f1(None if tmax is None else tmax / 1000.0, "%.0f")))
+            "-" if "loss" not in fs else "%.2e / %.2e" % (fs["loss"], fs["validation_loss"]),
+            f1(r.get("fsw_cpu_s"), "%.1f")))
     return "\n".join(lines)
 
 
