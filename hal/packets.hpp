@@ -21,7 +21,7 @@ constexpr std::size_t kBaselines = 3;        // slave minus master
 constexpr std::size_t kMaxEventArgs = 4;     // numeric arguments of one event
 constexpr std::size_t kHealthCounters = 16;  // see HealthCounter
 constexpr std::uint8_t kMinHiddenUnits = 1;
-constexpr std::uint8_t kMaxHiddenUnits = 40;
+constexpr std::uint8_t kMaxHiddenUnits = 80;  // the flight module's capacity
 
 constexpr std::uint64_t kNanosecondsPerWeek = 604800ULL * 1000000000ULL;
 
@@ -130,7 +130,7 @@ struct AttitudeReference {
 enum class Opcode : std::uint8_t {
   SetCalibrationMode = 1,  // arg = CalibrationMode
   RestartCalibration = 2,  // no argument
-  SetHiddenUnits = 3,      // arg = 1..40
+  SetHiddenUnits = 3,      // arg = 1..80
   SetInertialEpoch = 4,    // epoch = the instant the inertial frame coincides with ECEF
 };
 

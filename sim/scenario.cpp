@@ -292,7 +292,7 @@ Scenario parseScenario(const std::string& text, const std::string& file,
     s.calibration_mode = rd.choice(n, k, {"known", "unknown"});
   };
   fl["hidden_units"] = [&](const toml::node& n, const std::string& k) {
-    s.hidden_units = rd.integer(n, k, 1, 40);  // the flight module's capacity (ICD)
+    s.hidden_units = rd.integer(n, k, 1, 80);  // the flight module's capacity (ICD)
   };
 
   for (auto&& [section_key, section_node] : root) {

@@ -23,7 +23,7 @@
 //     or any non-finite value, marks the parameters as unusable.
 //
 // Memory: the solver object holds everything (about 8 (NP^2 / 2 + 8.5 NP)
-// bytes; 177 KiB for NP = 202) and must be statically allocated.
+// bytes; 177 KiB for NP = 202, 658 KiB for NP = 402) and must be statically allocated.
 #pragma once
 
 #include "fsw/calib/packed_cholesky.hpp"

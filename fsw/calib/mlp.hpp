@@ -8,7 +8,7 @@
 //   a_j = W1(j,0) x/s + W1(j,1) y/s + b1(j),  h_j = tanh(a_j)       j < H
 //   out = (x, y) + W2 h + b2
 //
-// Parameter vector (P = 5H + 2, 202 for H = 40), in blocks:
+// Parameter vector (P = 5H + 2: 202 for H = 40, 402 at the capacity H = 80), in blocks:
 //   [0, 2H)      W1 row-major: W1(j,k) at 2j + k
 //   [2H, 3H)     b1(j) at 2H + j
 //   [3H, 5H)     W2 row-major: W2(o,j) at 3H + oH + j

@@ -13,7 +13,10 @@ constexpr std::size_t kMaxPrn = 32;                // PRN 1..32
 constexpr double kFramePeriodS = 300.0;            // the major frame
 constexpr std::size_t kWindowEpochs = 288;         // 24 h of 300 s epochs
 constexpr std::size_t kWindowEntries = kWindowEpochs * kMaxChannels;
-constexpr std::size_t kMaxHiddenUnits = 40;  // MLP hidden layer capacity
+// MLP hidden layer capacity. The thesis's network (and the default count,
+// fsw/app/params.hpp) has 40 units; the capacity is 80 because 40 units are
+// what limits the calibration (docs/calibration-results.md).
+constexpr std::size_t kMaxHiddenUnits = 80;
 constexpr std::size_t kMlpInputs = 2;
 constexpr std::size_t kMlpOutputs = 2;
 // Parameters of the 2-H-2 network at capacity: hidden weights and biases,
@@ -21,6 +24,6 @@ constexpr std::size_t kMlpOutputs = 2;
 constexpr std::size_t kMaxMlpParameters =
     kMaxHiddenUnits * (kMlpInputs + 1) + kMlpOutputs * (kMaxHiddenUnits + 1);
 
-static_assert(kMaxMlpParameters == 202, "2-40-2 network has 202 parameters");
+static_assert(kMaxMlpParameters == 402, "a 2-80-2 network has 402 parameters");
 
 }  // namespace gpsatt::cap

@@ -11,9 +11,11 @@
 
 #include "fsw/core/assert.hpp"
 
-// Eigen refuses fixed-size objects over 128 KiB. The Levenberg-Marquardt
-// normal matrix (202 x 202 doubles, 326 KiB, for the 40-unit network) is one,
-// so the limit is raised here, once, to 512 KiB. Such objects are only ever
+// Eigen refuses fixed-size objects over 128 KiB. The calibration window and
+// the Levenberg-Marquardt solver hold arrays of that order (the packed normal
+// matrix of the 80-unit network is 402 x 403 / 2 doubles, 633 KiB, kept in a
+// std::array), so the limit is raised here, once, to 512 KiB for any Eigen
+// object that may join them. Such objects are only ever
 // members of statically allocated objects; the stack report
 // (tests/rules/check_stack.py) proves no function frame holds one.
 #define EIGEN_STACK_ALLOCATION_LIMIT (512 * 1024)

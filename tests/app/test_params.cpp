@@ -35,7 +35,7 @@ TEST(Params, AcceptsTheEdgesOfEveryRange) {
   p.validation_stride = 0;
   p.min_channels = 12;
   CHECK(check(p) == ParamField::None);
-  p.hidden_units = 40;
+  p.hidden_units = 80;
   p.window_epochs = 288;
   p.validation_stride = 2;
   p.min_channels = 2;
@@ -76,7 +76,7 @@ TEST(Params, RejectsEachOutOfRangeField) {
   p = Params{};
   p.hidden_units = 0;
   CHECK(check(p) == ParamField::HiddenUnits);
-  p.hidden_units = 41;
+  p.hidden_units = 81;
   CHECK(check(p) == ParamField::HiddenUnits);
   p = Params{};
   p.window_epochs = 289;

@@ -122,9 +122,11 @@ TEST(MlpTraining, TheFullSizeNetworkTrainsBrieflyAtTheFlightInstantiation) {
 TEST(MlpTraining, TheFlightSolverFitsItsMemoryBudget) {
   using Solver =
       LevenbergMarquardt<MlpFit<gpsatt::cap::kWindowEntries>, gpsatt::cap::kMaxMlpParameters>;
-  // The packed normal matrix, 202 x 203 / 2 doubles = 164 024 bytes, is the
-  // bulk; six parameter-sized vectors and two Jacobian rows add 12.9 KB.
-  const std::size_t packed = 202 * 203 / 2 * sizeof(double);
+  // The packed normal matrix, NP (NP + 1) / 2 doubles (402 x 403 / 2 =
+  // 648 012 bytes at the 80-unit capacity), is the bulk; six parameter-sized
+  // vectors and two Jacobian rows add 8 x 8 NP bytes (25.7 KB).
+  constexpr std::size_t np = gpsatt::cap::kMaxMlpParameters;
+  const std::size_t packed = np * (np + 1) / 2 * sizeof(double);
   CHECK(sizeof(Solver) >= packed);
-  CHECK(sizeof(Solver) < packed + 16 * 1024);
+  CHECK(sizeof(Solver) < packed + 10 * np * sizeof(double));
 }

@@ -26,5 +26,5 @@ TEST(Constants, MaskIsFifteenDegrees) {
 TEST(Constants, WindowHoldsTwentyFourHoursOfFrames) {
   DOUBLES_EQUAL(24.0 * 3600.0,
                 static_cast<double>(gpsatt::cap::kWindowEpochs) * gpsatt::cap::kFramePeriodS, 0.0);
-  UNSIGNED_LONGS_EQUAL(202, gpsatt::cap::kMaxMlpParameters);
+  UNSIGNED_LONGS_EQUAL(402, gpsatt::cap::kMaxMlpParameters);
 }

@@ -561,21 +561,21 @@ TEST(Decoder, RejectsAnUnknownOpcode) {
   expect_struct_rejected(g_pkt, DecodeStatus::ValueOutOfRange);
 }
 
-TEST(Decoder, RejectsHiddenUnitsOutsideOneToForty) {
+TEST(Decoder, RejectsHiddenUnitsOutsideOneToTheCapacity) {
   test::make_sample(4, 1.0, &g_pkt);
   g_pkt.body.telecommand.opcode = Opcode::SetHiddenUnits;
   g_pkt.body.telecommand.epoch = GpsTime{};
-  g_pkt.body.telecommand.arg = 41;
+  g_pkt.body.telecommand.arg = 81;
   expect_struct_rejected(g_pkt, DecodeStatus::ValueOutOfRange);
   setup();
   g_pkt.body.telecommand.arg = 0;
   expect_struct_rejected(g_pkt, DecodeStatus::ValueOutOfRange);
   setup();
-  g_pkt.body.telecommand.arg = 40;
+  g_pkt.body.telecommand.arg = 80;
   const std::size_t n = encode_packet(g_pkt, g_one);
   feed_bytes(g_one, n);
   UNSIGNED_LONGS_EQUAL(1, g_dec.accepted(Apid::Telecommand));
-  UNSIGNED_LONGS_EQUAL(40, g_dec.packet().body.telecommand.arg);
+  UNSIGNED_LONGS_EQUAL(80, g_dec.packet().body.telecommand.arg);
 }
 
 TEST(Decoder, RejectsAnUnknownCalibrationMode) {

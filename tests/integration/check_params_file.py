@@ -91,7 +91,7 @@ BAD = [
     ("wrong_type_baselines", "[array]\nbaselines_m = 3\n", "array.baselines_m", "baselines"),
     ("wrong_type_mode", "[calibration]\nmode = \"sometimes\"\n", "calibration.mode", "known"),
     ("not_a_table", "limits = 3\n", "limits", "table"),
-    ("range_reader_hidden_units", "[calibration]\nhidden_units = 41\n", "calibration.hidden_units", "1..40"),
+    ("range_reader_hidden_units", "[calibration]\nhidden_units = 81\n", "calibration.hidden_units", "1..80"),
     ("range_reader_min_channels", "[limits]\nmin_channels = 1\n", "limits.min_channels", "2..12"),
     ("range_validator_los_sigma", "[limits]\nlos_sigma_rad = 1.0\n", "limits.los_sigma_rad", "out of range"),
     ("range_validator_baselines",

@@ -130,7 +130,7 @@ TEST(CalibrationController, RefusesBadParameters) {
   p.min_channels = 1;
   CHECK(g_ctl.configure(p) == Status::InvalidArgument);
   p = small_params(AttitudeSource::Known);
-  p.calibrator.hidden_units = 41;
+  p.calibrator.hidden_units = 81;
   CHECK(g_ctl.configure(p) == Status::InvalidArgument);
 }
 
