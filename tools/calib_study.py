@@ -11,6 +11,12 @@ multipath-free twin, same seeds: tools/scenario_tool.py twin), and KEY a
 flight parameter as SECTION.KEY of config/params/default.toml
 (calibration.hidden_units=20, lm.max_iterations=400, lm.rule=nielsen...).
 A PLAN may also be a file name (@FILE) with one PLAN a line.
+calibration.hidden_units is also written into a copy of the scenario's [flight]
+table: the simulator sends that value to the flight module by telecommand at
+the start of the run, which overrides the parameter file.
+
+--offline RUN_DIR H:ITERS:SEED[:MAXFAIL] ...: retrain the network on RUN_DIR's
+dump with a numpy LM (any H, not the flight code) and print the figures (JSON).
 
 Each run goes into OUT/<tag> (tag = case and the overrides, readable):
   gpsatt-sim | gpsatt-fsw --dump-calibration OUT/<tag>/dump, gpsatt-tm, gpsatt-eval;
