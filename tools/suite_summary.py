@@ -36,6 +36,33 @@ def total(rep, key, side):
     return v[3] if v else None
 
 
+def attitude_row(name, rep, twin, cal, share):
+    """One row of the attitude table (see the table's caption)."""
+    mode = rep.get("calibration_mode") or "?"
+    ae = rep.get("attitude_error_arcmin") or {}
+    raw = (ae.get("before") or {}).get("rms")
+    calr = (ae.get("after") or {}).get("rms") if cal else None
+    about = ((rep.get("attitude_error_rms_about_mean_arcmin") or {}).get("after")) if cal else None
+    mean_v = ((rep.get("attitude_error_axis_mean_arcmin") or {}).get("after")) if cal else None
+    const = (sum(x * x for x in mean_v) ** 0.5) if mean_v else None
+    floor = ((twin or {}).get("attitude_error_arcmin") or {}).get("before", {}).get("rms") if twin else None
+    judged = about if mode == "unknown" else calr
+    ratio = (judged / floor) if (judged is not None and floor) else None
+    mp_on = rep.get("multipath_enabled")
+    if share is None or mp_on is False:
+        goal_share = "-"
+    else:
+        need = 0.80 if mode == "unknown" else 0.85
+        goal_share = "%s (%.0f %% / %.0f %%)" % ("met" if share >= need else "not met", 100 * share, 100 * need)
+    goal_att = "-" if ratio is None else ("%s (%.2fx / 1.3x)" % ("met" if ratio <= 1.3 else "not met", ratio))
+    tr = rep.get("training") or {}
+    train = "%s / %s" % (tr.get("lm_iterations", "-"), tr.get("frames", "-")) if tr else "-"
+    g = lambda v: f(v) if v is not None else ("no calibrated solution" if not cal else "-")
+    return "| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+        name, mode, f(raw), g(calr), g(about), g(const), f(floor) if floor is not None else "no twin",
+        ("%.2f" % ratio) if ratio is not None else "-", goal_share, goal_att, train)
+
+
 def thesis_total(rep, key, side):
     v = (((rep or {}).get("thesis") or {}).get(key) or {}).get(side)
     return v[3] if v else None
@@ -74,7 +101,7 @@ def main(argv):
         print(__doc__.split("\n\n")[1], file=sys.stderr)
         return 2
 
-    rows, js, missing = [], [], 0
+    rows, att_rows, js, missing = [], [], [], 0
     for spec in cases:
         case_dir, _, twin_dir = spec.partition(":")
         case_dir = case_dir.rstrip("/")
@@ -118,6 +145,7 @@ def main(argv):
         after_d = f(da) if cal else "no calibrated solution"
         after_m = f(ma) if cal else "no calibrated solution"
         th = (rep.get("thesis") or {}).get("case") or "no thesis case"
+        att_rows.append(attitude_row(name, rep, twin, cal, share))
         rows.append("| %s | %s | %s -> %s | %s -> %s | %s | %s | %s | %s -> %s | %s -> %s | %s |" % (
             name, th, f(tdb), f(tda), f(db), after_d, floor, mp_cell, share_cell, f(tmb), f(tma), f(mb), after_m,
             "%d / %d" % (rep.get("calibrated_epochs", 0), rep.get("evaluation_epochs", 0))))
@@ -136,7 +164,16 @@ def main(argv):
           "Multipath part: sqrt(D^2 - D0^2); share removed: 1 - after/before of it.", "",
           "| case | thesis case | thesis distortion | project distortion | floor D0 | multipath part | "
           "share removed | thesis misalignment | project misalignment | calibrated / evaluation epochs |",
-          "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"] + rows + [""]
+          "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"] + rows + [""] + [
+          "## Attitude against the noise-only floor, and the project's goals", "",
+          "Attitude error RMS in arc-minutes over the compared evaluation epochs. The twin's raw RMS is "
+          "the noise-only floor. In the unknown mode the calibrated error is judged about its mean: the "
+          "constant part (|mean error vector|) is the rotation GPS LOS cannot observe, reported apart. "
+          "Goals (issue 7): multipath share removed >= 85 % (known) / 80 % (unknown); calibrated RMS "
+          "(unknown: about its mean) within 1.3x of the twin's.", "",
+          "| case | mode | raw RMS | calibrated RMS | calibrated RMS about mean | constant part | twin RMS (floor) "
+          "| calibrated / twin | goal: share | goal: attitude | LM iterations / frames |",
+          "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"] + att_rows + [""]
     text = "\n".join(md)
     os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
     with open(out, "w") as fo:

@@ -122,15 +122,19 @@ TEST(EvalJoin, MatchesLosByTimeWithinAMillisecondAndByPrnAndCountsTheRest) {
   UNSIGNED_LONGS_EQUAL(1, run.attitude_unmatched);
 }
 
-TEST(EvalJoin, CalibrationSummarySumsLmIterationsOverOuterIterations) {
+TEST(EvalJoin, CalibrationSummaryTakesTheCumulativeLmCountAndTheTrainingFrames) {
+  // lm_iteration is cumulative over the outer iterations (hal/ICD.md); the
+  // frames of training are the "train" rows plus the frame that ended it.
   const auto t = gpsatt::eval::parse_calibration(
       "calibration.csv",
       "t_s,mode,state,window_epochs,outer_iteration,lm_iteration,loss,mu\n"
-      "0,known,TRAIN,288,1,1,5.0,0.01\n0,known,TRAIN,288,1,4,2.0,0.01\n"
-      "300,known,TRAIN,288,2,3,1.5,0.01\n600,known,CORRECT,288,2,3,1.25,0.01\n");
+      "-300,known,collect,287,0,0,0,0\n"
+      "0,known,train,288,1,50,5.0,0.01\n300,known,train,288,1,100,2.0,0.01\n"
+      "600,known,train,288,2,150,1.5,0.01\n900,known,correct,288,2,170,1.25,0.01\n"
+      "1200,known,correct,288,2,170,1.25,0.01\n");
   LONGS_EQUAL(4, t.frames);
   LONGS_EQUAL(2, t.outer_iterations);
-  LONGS_EQUAL(7, t.lm_iterations);
+  LONGS_EQUAL(170, t.lm_iterations);
   DOUBLES_EQUAL(1.25, *t.final_loss, 0.0);
-  STRCMP_EQUAL("CORRECT", t.final_state.c_str());
+  STRCMP_EQUAL("correct", t.final_state.c_str());
 }

@@ -37,6 +37,16 @@ Side side_figures(const std::vector<Eigen::Vector3d>& u_true, const std::vector<
   s.los_error_axis_rms = axis_rms(los_axis);
   s.attitude_error = distribution(attitude_error_arcmin);
   s.attitude_error_axis_rms = axis_rms(attitude_error_vector_arcmin);
+  if (!attitude_error_vector_arcmin.empty()) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d& x : attitude_error_vector_arcmin) mean += x;
+    mean /= static_cast<double>(attitude_error_vector_arcmin.size());
+    double ss = 0.0;
+    for (const Eigen::Vector3d& x : attitude_error_vector_arcmin) ss += (x - mean).squaredNorm();
+    s.attitude_error_axis_mean = mean;
+    s.attitude_error_rms_about_mean =
+        std::sqrt(ss / static_cast<double>(attitude_error_vector_arcmin.size()));
+  }
   return s;
 }
 
@@ -233,6 +243,11 @@ std::string report_json(const Report& r) {
     << ", \"after\": " << (cal ? vec3(r.after.los_error_axis_rms) : "null") << "},\n";
   o << "  \"attitude_error_axis_rms_arcmin\": {\"before\": " << vec3(r.before.attitude_error_axis_rms)
     << ", \"after\": " << (cal ? vec3(r.after.attitude_error_axis_rms) : "null") << "},\n";
+  o << "  \"attitude_error_axis_mean_arcmin\": {\"before\": " << vec3(r.before.attitude_error_axis_mean)
+    << ", \"after\": " << (cal ? vec3(r.after.attitude_error_axis_mean) : "null") << "},\n";
+  o << "  \"attitude_error_rms_about_mean_arcmin\": {\"before\": "
+    << num(r.before.attitude_error_rms_about_mean) << ", \"after\": "
+    << (cal ? num(r.after.attitude_error_rms_about_mean) : "null") << "},\n";
   o << "  \"attitude_error_by_nsv\": [";
   for (std::size_t i = 0; i < r.by_nsv.size(); ++i) {
     const ByNsv& b = r.by_nsv[i];

@@ -25,6 +25,11 @@ struct Side {
   std::optional<Distribution> attitude_error;   // angle of A_hat A_true^T
   std::optional<Eigen::Vector3d> los_error_axis_rms;       // RMS of (u_hat - u_true) per body axis
   std::optional<Eigen::Vector3d> attitude_error_axis_rms;  // RMS of the error rotation vector per axis
+  // The error rotation vector split into its mean over the epochs (the
+  // constant part: in the unknown mode the rotation GPS LOS cannot observe)
+  // and the total RMS about that mean.
+  std::optional<Eigen::Vector3d> attitude_error_axis_mean;
+  std::optional<double> attitude_error_rms_about_mean;
 };
 
 struct ByNsv {

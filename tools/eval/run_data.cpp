@@ -204,19 +204,22 @@ Training parse_calibration(const std::string& name, const std::string& text) {
   const CsvTable t = CsvTable::parse(name, text);
   const std::size_t c_state = t.column("state"), c_outer = t.column("outer_iteration"),
                     c_lm = t.column("lm_iteration"), c_loss = t.column("loss");
+  // lm_iteration counts the LM iterations of every training of the
+  // calibration so far (hal/ICD.md): the total is its largest value. The
+  // frames of training are those reported in state "train", plus the frame
+  // in which the training ended (reported "correct").
   Training tr;
-  tr.frames = static_cast<long>(t.rows());
-  std::map<long, long> lm_max;  // outer iteration -> largest LM iteration
+  long train_rows = 0;
+  bool corrected = false;
   for (std::size_t r = 0; r < t.rows(); ++r) {
-    const long outer = t.integer(r, c_outer);
-    const long lm = t.integer(r, c_lm);
-    tr.outer_iterations = std::max(tr.outer_iterations, outer);
-    long& m = lm_max[outer];
-    m = std::max(m, lm);
+    tr.outer_iterations = std::max(tr.outer_iterations, t.integer(r, c_outer));
+    tr.lm_iterations = std::max(tr.lm_iterations, t.integer(r, c_lm));
     tr.final_loss = t.real(r, c_loss);
     tr.final_state = t.text(r, c_state);
+    if (tr.final_state == "train") ++train_rows;
+    if (tr.final_state == "correct") corrected = true;
   }
-  for (const auto& kv : lm_max) tr.lm_iterations += kv.second;
+  tr.frames = train_rows + (corrected ? 1 : 0);
   return tr;
 }
 
