@@ -44,7 +44,7 @@ namespace {
 using gpsatt::app::FlightModule;
 using gpsatt::hal::SemihostFileLink;
 
-FlightModule g_module;  // static storage (.bss): about 391 KiB
+FlightModule g_module;  // static storage (.bss): most of the image's RAM (docs/pil.md)
 SemihostFileLink g_uplink;
 SemihostFileLink g_downlink;
 
