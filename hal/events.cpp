@@ -42,6 +42,8 @@ const char* event_text(std::uint16_t id) {
       return "measurement epochs missing";
     case EventId::NavigationMissing:
       return "no fresh receiver position: epoch not processed";
+    case EventId::IdentityAccepted:
+      return "calibration ended with the identity: no network improves the raw LOS";
   }
   return "unknown";
 }

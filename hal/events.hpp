@@ -27,6 +27,7 @@ enum class EventId : std::uint16_t {
   FrameOverrun = 17,         // arg0 = frame execution time, us
   EpochsMissing = 18,        // arg0 = epochs missing in the gap before this one
   NavigationMissing = 19,    // arg0 = age of the last receiver position, s
+  IdentityAccepted = 20,     // arg0 = validation loss: no network improves the raw LOS
 };
 
 // The event's fixed text ("unknown" for an id not in the table).

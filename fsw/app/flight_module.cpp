@@ -469,6 +469,9 @@ void FlightModule::raise_outcome(const modes::FrameOutcome& o) {
     (void)tm_.event(t, hal::EventId::TrainingStarted, hal::Severity::Info, 2,
                     static_cast<double>(o.training_samples), static_cast<double>(r.outer_iteration));
   }
+  if (o.identity_accepted) {
+    (void)tm_.event(t, hal::EventId::IdentityAccepted, hal::Severity::Info, 1, r.validation_loss);
+  }
   if (o.network_activated) {
     (void)tm_.event(t, hal::EventId::NetworkActivated, hal::Severity::Info, 1, r.validation_loss);
   }

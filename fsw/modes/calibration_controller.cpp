@@ -71,6 +71,7 @@ Status CalibrationController::configure(const ControllerParams& p) {
   }
   params_ = p;
   configured_ = true;
+  identity_accepted_ = false;
   view_.attach(&window_);
   window_.set_policy(phase_buffer::FullPolicy::Refuse);
   machine_.init();
@@ -261,9 +262,21 @@ void CalibrationController::train(FrameOutcome* out) {
   lm_base_ += static_cast<std::uint32_t>(r.iterations);
   if (p == calib::TrainingProgress::Rejected) {
     out->rejection = r.last_rejection;
-    // A later outer iteration that does not improve keeps the earlier network.
-    finish(r.active && params_.source == AttitudeSource::Unknown && report_.outer_iteration > 1,
-           out);
+    if (r.active) {
+      // A later outer iteration that does not improve keeps the earlier network.
+      finish(params_.source == AttitudeSource::Unknown && report_.outer_iteration > 1, out);
+      return;
+    }
+    if (r.last_rejection == calib::CandidateRejection::NoImprovement) {
+      // Nothing a network can improve (no distortion, or in the unknown mode
+      // a pure rotation, which the attitudes absorb): the calibration ends
+      // with the identity rather than collecting a new window forever.
+      identity_accepted_ = true;
+      out->identity_accepted = true;
+      finish(true, out);
+      return;
+    }
+    finish(false, out);
     return;
   }
   out->network_activated = true;

@@ -75,6 +75,7 @@ struct FrameOutcome {
   std::size_t training_samples = 0;
   bool outer_iteration_started = false;
   bool network_activated = false;
+  bool identity_accepted = false;  // nothing to learn: the raw LOS stand as calibrated
   bool training_failed = false;
   bool converged = false;  // the calibration ended (CORRECT)
   calib::CandidateRejection rejection = calib::CandidateRejection::None;
@@ -110,7 +111,10 @@ class CalibrationController {
 
   // The calibrated LOS (the identity until a network is active).
   [[nodiscard]] Status correct(const Vec3& raw, Vec3* cal);
-  bool active() const { return calibrator_.report().active; }
+  // A calibration is in force: a trained network, or the identity when the
+  // window showed nothing a network could improve.
+  bool active() const { return calibrator_.report().active || identity_accepted_; }
+  bool identity_accepted() const { return identity_accepted_; }
 
   Mode mode() const { return machine_.mode(); }
   const ControllerReport& report() const { return report_; }
@@ -151,6 +155,7 @@ class CalibrationController {
   std::array<Quat, cap::kWindowEpochs> previous_attitudes_{};  // the last outer iteration's
   std::array<bool, cap::kWindowEpochs> previous_ok_{};
   double previous_loss_ = 0.0;
+  bool identity_accepted_ = false;
   std::uint32_t lm_base_ = 0;  // LM iterations of the finished trainings of this calibration
   ControllerReport report_{};
 };

@@ -73,11 +73,21 @@ def code_defaults(params_hpp, lm_hpp):
     lm = open(lm_hpp).read()
     body = lm[lm.index("struct LmSettings {"):]
     body = body[:body.index("\n};")]
+    names = []
     for name, expr in field.findall(body):
+        names.append(name)
         if name == "rule":
             out[("lm", name)] = expr.split("::")[-1].strip().lower()
         else:
             out[("lm", name)] = eval(expr, {"__builtins__": {}})
+    # Params may set its own LM settings positionally: "calib::LmSettings lm{...};"
+    m = re.search(r"LmSettings\s+lm\{([^}]*)\}", src)
+    if m and m.group(1).strip():
+        for name, expr in zip(names, [x.strip() for x in m.group(1).split(",")]):
+            if name == "rule":
+                out[("lm", name)] = expr.split("::")[-1].strip().lower()
+            else:
+                out[("lm", name)] = eval(expr, {"__builtins__": {}})
     return out
 
 

@@ -189,14 +189,32 @@ TEST(CalibrationController, UnknownModeLeavesTheUnobservableRotationAndDoesNotDr
   CHECK(net.norm() < 1.0 * kArcmin);
 }
 
-TEST(CalibrationController, NothingToLearnFailsBackToCollect) {
+TEST(CalibrationController, NothingToLearnEndsWithTheIdentity) {
   CHECK(g_ctl.configure(small_params(AttitudeSource::Known)) == Status::Ok);
   (void)run_frames(0.0, Vec3::Zero(), true, 40);
-  // A perfect field: no candidate beats the identity, so no network is
-  // activated and the window is collected again.
-  CHECK_FALSE(g_ctl.active());
-  CHECK(g_ctl.mode() != Mode::Correct);
-  CHECK(g_ctl.machine().counters().trainings_failed >= 1);
+  // A perfect field: no candidate beats the identity, so the calibration
+  // ends with the identity in force (the raw LOS stand as calibrated).
+  CHECK(g_ctl.mode() == Mode::Correct);
+  CHECK_TRUE(g_ctl.identity_accepted());
+  CHECK_TRUE(g_ctl.active());
+  const Vec3 raw = Vec3(0.1, 0.2, 0.9).normalized();
+  Vec3 cal;
+  CHECK(g_ctl.correct(raw, &cal) == Status::Ok);
+  DOUBLES_EQUAL(0.0, (cal - raw).norm(), 1e-15);
+}
+
+TEST(CalibrationController, UnknownModeWithAPureRotationEndsWithoutCorrecting) {
+  CHECK(g_ctl.configure(small_params(AttitudeSource::Unknown)) == Status::Ok);
+  (void)run_frames(0.0, Vec3(0.0, 0.0, 10.0 * kArcmin), false, 40);
+  // The epoch attitudes absorb the whole rotation: nothing (beyond the
+  // second-order shape of this first-order rotation) is left to learn, and
+  // the calibration ends in force with corrections of almost nothing.
+  CHECK(g_ctl.mode() == Mode::Correct);
+  CHECK_TRUE(g_ctl.active());
+  const Vec3 raw = distort(Vec3(0.2, -0.3, 0.93).normalized(), 0.0, Vec3(0.0, 0.0, 10.0 * kArcmin));
+  Vec3 cal;
+  CHECK(g_ctl.correct(raw, &cal) == Status::Ok);
+  CHECK(std::acos(std::fmin(1.0, cal.normalized().dot(raw))) < 0.05 * kArcmin);
 }
 
 TEST(CalibrationController, RestartEmptiesTheWindowAndKeepsTheActiveNetwork) {
