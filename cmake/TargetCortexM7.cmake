@@ -44,11 +44,17 @@ endif()
 # The start-up code (vector table, reset and fault handlers, semihosting exit).
 add_library(gpsatt_cm7_startup OBJECT ${GPSATT_CM7_DIR}/startup.c)
 target_compile_options(gpsatt_cm7_startup PRIVATE -Wall -Wextra -Werror)
+# The flight image's variant: no newlib stdio set-up and no exit() (which
+# would bring newlib's heap in through stdio): main's code goes straight to
+# the semihosting exit.
+add_library(gpsatt_cm7_startup_flight OBJECT ${GPSATT_CM7_DIR}/startup.c)
+target_compile_options(gpsatt_cm7_startup_flight PRIVATE -Wall -Wextra -Werror)
+target_compile_definitions(gpsatt_cm7_startup_flight PRIVATE GPSATT_STARTUP_NO_STDIO)
 
 # Common link set-up of an image: start-up object, linker script, semihosting
 # syscalls (librdimon_nano), a map file next to the image.
-function(gpsatt_cm7_image target)
-  target_sources(${target} PRIVATE $<TARGET_OBJECTS:gpsatt_cm7_startup>)
+function(gpsatt_cm7_image target startup)
+  target_sources(${target} PRIVATE $<TARGET_OBJECTS:${startup}>)
   target_link_options(${target} PRIVATE
     -T${GPSATT_CM7_LINKER_SCRIPT}
     -Wl,-Map=$<TARGET_FILE:${target}>.map
@@ -60,14 +66,14 @@ endfunction()
 # A CppUTest image: CppUTest's heap 16-byte aligned for Eigen (test_heap.c);
 # CppUTest prints doubles, so nano's printf keeps floats.
 function(gpsatt_target_test_executable target)
-  gpsatt_cm7_image(${target})
+  gpsatt_cm7_image(${target} gpsatt_cm7_startup)
   target_sources(${target} PRIVATE ${GPSATT_CM7_DIR}/test_heap.c)
   target_link_options(${target} PRIVATE -u _printf_float)
 endfunction()
 
 # The flight image: the flight code with the start-up code, nothing else.
 function(gpsatt_target_flight_image target)
-  gpsatt_cm7_image(${target})
+  gpsatt_cm7_image(${target} gpsatt_cm7_startup_flight)
 endfunction()
 
 # The footprint check of the flight image (label footprint), and its self-test
@@ -83,5 +89,15 @@ function(gpsatt_target_rules)
   add_test(NAME footprint_selftest
     COMMAND ${GPSATT_PYTHON} ${check} --expect-violations --flash-budget 16 --ram-budget 16
             --size ${GPSATT_SIZE} ${budgets} $<TARGET_FILE:gpsatt_flight_image>)
-  set_tests_properties(footprint footprint_selftest PROPERTIES LABELS "footprint;rules")
+  # The linked image, newlib and start-up code included: no heap, no
+  # exception machinery, whatever pulled it in.
+  add_test(NAME image_symbol_audit
+    COMMAND ${GPSATT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.py --image ${CMAKE_NM}
+            $<TARGET_FILE:gpsatt_flight_image>)
+  # Its self-test: a CppUTest image has a heap (CppUTest allocates).
+  add_test(NAME image_symbol_audit_selftest
+    COMMAND ${GPSATT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_symbols.py --image-expect-violations
+            ${CMAKE_NM} $<TARGET_FILE:test_core>)
+  set_tests_properties(footprint footprint_selftest image_symbol_audit image_symbol_audit_selftest
+    PROPERTIES LABELS "footprint;rules")
 endfunction()

@@ -104,7 +104,9 @@ void gpsatt_reset_handler(void) {
   *cpacr |= 0xFu << 20;
   __asm__ volatile("dsb\n\tisb" ::: "memory");
 
+#if !defined(GPSATT_STARTUP_NO_STDIO)
   initialise_monitor_handles();
+#endif
   for (void (**f)(void) = __preinit_array_start; f < __preinit_array_end; ++f) {
     (*f)();
   }
@@ -112,7 +114,11 @@ void gpsatt_reset_handler(void) {
     (*f)();
   }
   int argc = read_command_line();
+#if defined(GPSATT_STARTUP_NO_STDIO)
+  gpsatt_semihost_exit(main(argc, g_argv)); /* the flight image: no stdio to flush */
+#else
   exit(main(argc, g_argv)); /* flushes stdio, runs atexit handlers, then _exit */
+#endif
 }
 
 /* newlib's _exit (librdimon) would report only success or failure: this one

@@ -1,6 +1,5 @@
 #include "fsw/core/assert.hpp"
 
-#include <cstdlib>
 
 namespace gpsatt::core {
 
@@ -19,8 +18,10 @@ unsigned long assert_failure_count() {
 
 void default_assert_handler(const char* /*file*/, int /*line*/, const char* /*expression*/) {
   // No I/O here: flight code owns no console. A target's fault handler (or a
-  // debugger on this abort) reads the location from its arguments.
-  std::abort();
+  // debugger on this trap) reads the location from its arguments. A trap
+  // instruction, not std::abort(): newlib's abort() drags its heap (malloc,
+  // sbrk) into the flight image.
+  __builtin_trap();
 }
 
 void assert_failed(const char* file, int line, const char* expression) {

@@ -3,6 +3,8 @@
 exceptions, static-init guards, atexit or RTTI.
 
 usage: check_symbols.py [--expect-violations] NM LIBRARY [LIBRARY ...]
+       check_symbols.py --image NM IMAGE
+       check_symbols.py --image-expect-violations NM IMAGE   (the image audit's own test)
 Exit 0 when clean, 1 when a forbidden symbol is found (each one printed with
 the object that references it), 2 on a usage or tool error. With
 --expect-violations (the audit's own test) exit 0 only if violations were
@@ -30,9 +32,24 @@ FORBIDDEN_UNDEFINED = [
 ]
 # Defined symbols that show RTTI was emitted.
 FORBIDDEN_DEFINED = [(r"^_ZTI", "typeinfo"), (r"^_ZTS", "typeinfo name")]
+# In a linked image (--image) every reference is resolved: what must not be
+# there at all is the heap and the exception machinery, wherever it came from.
+FORBIDDEN_IN_IMAGE = [p for p in FORBIDDEN_UNDEFINED if not p[0].startswith("^_ZT")] + [
+    (r"^_malloc_r$", "heap (newlib)"), (r"^_free_r$", "heap (newlib)"), (r"^_realloc_r$", "heap (newlib)"),
+    (r"^_sbrk(_r)?$", "heap (sbrk)"), (r"^__cxa_end_catch$", "exception"),
+]
 
 
 def main(argv):
+    if len(argv) > 1 and argv[1] == "--image":
+        return audit_image(argv[:1] + argv[2:])
+    if len(argv) > 1 and argv[1] == "--image-expect-violations":
+        rc = audit_image(argv[:1] + argv[2:])
+        if rc == 1:
+            print("the image audit caught the heap of a test image, as it must")
+            return 0
+        print("the image audit did NOT catch the heap of a test image")
+        return 1
     expect = len(argv) > 1 and argv[1] == "--expect-violations"
     if expect:
         argv = argv[:1] + argv[2:]
@@ -78,6 +95,37 @@ def audit(argv):
             print(f"  {where} {state} {sym} ({why})")
         return 1
     print(f"symbol audit passed: {names}: {len(total_undefined)} undefined symbols, none forbidden")
+    return 0
+
+
+def audit_image(argv):
+    """--image NM IMAGE: no heap or exception symbol anywhere in a linked image."""
+    if len(argv) != 3:
+        print(__doc__.strip(), file=sys.stderr)
+        return 2
+    nm, image = argv[1], argv[2]
+    try:
+        out = subprocess.run([nm, image], check=True, capture_output=True, text=True).stdout
+    except (OSError, subprocess.CalledProcessError) as e:
+        print(f"check_symbols: cannot run {nm} on {image}: {e}", file=sys.stderr)
+        return 2
+    bad = []
+    count = 0
+    for line in out.splitlines():
+        parts = line.split()
+        if not parts:
+            continue
+        sym = parts[-1]
+        count += 1
+        for pattern, why in FORBIDDEN_IN_IMAGE + FORBIDDEN_DEFINED:
+            if re.search(pattern, sym):
+                bad.append((sym, why))
+    if bad:
+        print(f"image symbol audit FAILED for {image}:")
+        for sym, why in bad:
+            print(f"  {sym} ({why})")
+        return 1
+    print(f"image symbol audit passed: {image}: {count} symbols, no heap, exception or RTTI symbol")
     return 0
 
 
