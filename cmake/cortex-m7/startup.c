@@ -128,8 +128,8 @@ __attribute__((noreturn)) void _exit(int code) {
 }
 
 static const char* const g_fault_names[16] = {
-    0, 0, "NMI", "HardFault", "MemManage", "BusFault", "UsageFault", 0,
-    0, 0, 0, "SVCall", "DebugMonitor", 0, "PendSV", "SysTick"};
+    0, 0, "NMI", "HardFault", "MemManage",    "BusFault", "UsageFault", 0,
+    0, 0, 0,     "SVCall",    "DebugMonitor", 0,          "PendSV",     "SysTick"};
 
 void gpsatt_fault_handler(void) {
   uint32_t ipsr;
@@ -143,11 +143,35 @@ void gpsatt_fault_handler(void) {
 }
 
 __attribute__((section(".isr_vector"), used)) void (*const gpsatt_vectors[32])(void) = {
-    (void (*)(void))__stack_top, gpsatt_reset_handler,
-    gpsatt_fault_handler, gpsatt_fault_handler, gpsatt_fault_handler, gpsatt_fault_handler,
-    gpsatt_fault_handler, 0, 0, 0, 0,
-    gpsatt_fault_handler, gpsatt_fault_handler, 0, gpsatt_fault_handler, gpsatt_fault_handler,
-    gpsatt_fault_handler, gpsatt_fault_handler, gpsatt_fault_handler, gpsatt_fault_handler,
-    gpsatt_fault_handler, gpsatt_fault_handler, gpsatt_fault_handler, gpsatt_fault_handler,
-    gpsatt_fault_handler, gpsatt_fault_handler, gpsatt_fault_handler, gpsatt_fault_handler,
-    gpsatt_fault_handler, gpsatt_fault_handler, gpsatt_fault_handler, gpsatt_fault_handler};
+    (void (*)(void))__stack_top,
+    gpsatt_reset_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    0,
+    0,
+    0,
+    0,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    0,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler,
+    gpsatt_fault_handler};

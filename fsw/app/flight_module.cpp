@@ -24,7 +24,9 @@ double continuous_seconds(const hal::GpsTime& t) {
          static_cast<double>(t.tow_ns) / kNsPerSecond;
 }
 
-std::array<double, 4> to_array(const Quat& q) { return {q.w(), q.x(), q.y(), q.z()}; }
+std::array<double, 4> to_array(const Quat& q) {
+  return {q.w(), q.x(), q.y(), q.z()};
+}
 
 ephemeris::BroadcastElements to_elements(const hal::Ephemeris& e) {
   ephemeris::BroadcastElements b;
@@ -81,7 +83,9 @@ Status FlightModule::configure(const Params& params, ParamField* bad) {
 }
 
 namespace {
-std::uint64_t no_ticks(void* /*context*/) { return 0; }
+std::uint64_t no_ticks(void* /*context*/) {
+  return 0;
+}
 }  // namespace
 
 modes::ControllerParams FlightModule::controller_params() const {
@@ -196,7 +200,8 @@ void FlightModule::dispatch(const hal::Packet& p, StepResult* r) {
   ++r->packets;
   if (boot_pending_) {
     boot_pending_ = false;
-    (void)tm_.event(hal::packet_time(p), hal::EventId::Boot, hal::Severity::Info);  // counted if refused
+    (void)tm_.event(hal::packet_time(p), hal::EventId::Boot,
+                    hal::Severity::Info);  // counted if refused
   }
   switch (p.apid) {
     case hal::Apid::Navigation:
@@ -467,7 +472,8 @@ void FlightModule::raise_outcome(const modes::FrameOutcome& o) {
   }
   if (o.training_started) {
     (void)tm_.event(t, hal::EventId::TrainingStarted, hal::Severity::Info, 2,
-                    static_cast<double>(o.training_samples), static_cast<double>(r.outer_iteration));
+                    static_cast<double>(o.training_samples),
+                    static_cast<double>(r.outer_iteration));
   }
   if (o.identity_accepted) {
     (void)tm_.event(t, hal::EventId::IdentityAccepted, hal::Severity::Info, 1, r.validation_loss);
@@ -576,7 +582,8 @@ Status FlightModule::send_telemetry() {
   cal.state = static_cast<std::uint8_t>(controller_.mode());
   cal.window_epochs = r.window_epochs;
   cal.outer_iteration = r.outer_iteration;
-  cal.lm_iteration = static_cast<std::uint16_t>(r.lm_iterations > 65535U ? 65535U : r.lm_iterations);
+  cal.lm_iteration =
+      static_cast<std::uint16_t>(r.lm_iterations > 65535U ? 65535U : r.lm_iterations);
   cal.loss = std::isfinite(r.loss) && r.loss >= 0.0 ? r.loss : 0.0;
   cal.mu = std::isfinite(r.mu) && r.mu >= 0.0 ? r.mu : 0.0;
   (void)tm_.send(cal);

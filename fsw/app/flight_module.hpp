@@ -26,7 +26,7 @@
 
 namespace gpsatt::app {
 
-constexpr std::size_t kReadChunk = 1024;  // bytes read from the uplink a step
+constexpr std::size_t kReadChunk = 1024;             // bytes read from the uplink a step
 constexpr std::uint64_t kFrameBudgetUs = 240000000;  // 240 s of the 300 s frame
 
 // A monotonic microsecond tick source for the task timings (host: a steady
@@ -34,22 +34,22 @@ constexpr std::uint64_t kFrameBudgetUs = 240000000;  // 240 s of the 300 s frame
 using TickSource = scheduler::TickFn;
 
 struct StepResult {
-  std::size_t bytes = 0;     // bytes read from the uplink
-  std::size_t packets = 0;   // packets accepted
-  std::size_t frames = 0;    // major frames run
+  std::size_t bytes = 0;    // bytes read from the uplink
+  std::size_t packets = 0;  // packets accepted
+  std::size_t frames = 0;   // major frames run
   bool end_of_stream = false;
   bool link_error = false;
 };
 
 struct ModuleCounters {
   std::uint32_t frames = 0;
-  std::uint32_t epochs_refused = 0;       // duplicated, backwards or off the frame boundary
+  std::uint32_t epochs_refused = 0;  // duplicated, backwards or off the frame boundary
   std::uint32_t raw_solutions = 0;
   std::uint32_t cal_solutions = 0;
-  std::uint32_t no_solution = 0;          // epochs with too few usable LOS
-  std::uint32_t channels_unusable = 0;    // flags: not tracking or ambiguity unresolved
-  std::uint32_t no_navigation = 0;        // epochs without a fresh receiver position
-  std::uint32_t no_inertial_epoch = 0;    // epochs before SET_INERTIAL_EPOCH
+  std::uint32_t no_solution = 0;        // epochs with too few usable LOS
+  std::uint32_t channels_unusable = 0;  // flags: not tracking or ambiguity unresolved
+  std::uint32_t no_navigation = 0;      // epochs without a fresh receiver position
+  std::uint32_t no_inertial_epoch = 0;  // epochs before SET_INERTIAL_EPOCH
   std::uint32_t commands_accepted = 0;
   std::uint32_t commands_refused = 0;
   std::uint32_t attitude_references = 0;

@@ -6,7 +6,9 @@ namespace gpsatt::app {
 
 namespace {
 
-bool finite_in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+bool finite_in(double v, double lo, double hi) {
+  return std::isfinite(v) && v >= lo && v <= hi;
+}
 
 // Component by component: Eigen's allFinite() computes x - x, which raises
 // FE_INVALID on an infinity.
@@ -42,7 +44,8 @@ ParamField first_bad(const Params& p) {
   if (p.min_channels < 2 || p.min_channels > cap::kMaxChannels) {
     return ParamField::MinChannels;
   }
-  if (p.calibration_mode != CalibrationMode::Known && p.calibration_mode != CalibrationMode::Unknown) {
+  if (p.calibration_mode != CalibrationMode::Known &&
+      p.calibration_mode != CalibrationMode::Unknown) {
     return ParamField::CalibrationMode;
   }
   if (p.hidden_units < 1 || p.hidden_units > cap::kMaxHiddenUnits) {

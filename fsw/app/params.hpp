@@ -27,21 +27,23 @@ struct Params {
   std::uint8_t min_channels = 2;              // LOS needed for an attitude (>= 2)
 
   CalibrationMode calibration_mode = CalibrationMode::Unknown;
-  std::uint8_t hidden_units = 40;         // 1..cap::kMaxHiddenUnits
-  std::uint64_t network_seed = 1;         // Nguyen-Widrow initialisation
-  std::uint16_t window_epochs = 288;      // epochs collected before training, 1..cap::kWindowEpochs
-  std::uint16_t validation_stride = 5;    // every k-th sample held out (0: none, never 1)
+  std::uint8_t hidden_units = 40;       // 1..cap::kMaxHiddenUnits
+  std::uint64_t network_seed = 1;       // Nguyen-Widrow initialisation
+  std::uint16_t window_epochs = 288;    // epochs collected before training, 1..cap::kWindowEpochs
+  std::uint16_t validation_stride = 5;  // every k-th sample held out (0: none, never 1)
   // Levenberg-Marquardt settings of the flight calibration (positional, in
   // the order of calib::LmSettings): Nielsen's damping rule, mu0 0.01 as in
   // the thesis, at most 300 iterations, and the validation subset keeping the
   // best weights without stopping early (300 rises allowed): measured better
   // than trainlm's 100 iterations / max_fail 6 on every seed tried
   // (docs/calibration-results.md).
-  calib::LmSettings lm{calib::DampingRule::Nielsen, 0.01, 0.1, 10.0, 1e-20, 1e10, 0.0, 1e-14, 300, 300};
-  std::uint16_t lm_iterations_per_frame = 50;  // bounded work in one 300 s frame, >= 1 (about 5 s host CPU)
-  std::uint16_t max_outer_iterations = 3;      // unknown mode: attitude/train loops, >= 1
+  calib::LmSettings lm{
+      calib::DampingRule::Nielsen, 0.01, 0.1, 10.0, 1e-20, 1e10, 0.0, 1e-14, 300, 300};
+  std::uint16_t lm_iterations_per_frame =
+      50;  // bounded work in one 300 s frame, >= 1 (about 5 s host CPU)
+  std::uint16_t max_outer_iterations = 3;        // unknown mode: attitude/train loops, >= 1
   double outer_attitude_tolerance_rad = 1.0e-6;  // unknown mode: stop when attitudes move less
-  double outer_loss_tolerance = 1.0e-3;          // unknown mode: ... and the loss changes less (relative)
+  double outer_loss_tolerance = 1.0e-3;  // unknown mode: ... and the loss changes less (relative)
 };
 
 // Index of the first invalid field, for the ParametersInvalid event.

@@ -48,7 +48,6 @@ FlightModule g_module;  // static storage (.bss): most of the image's RAM (docs/
 SemihostFileLink g_uplink;
 SemihostFileLink g_downlink;
 
-
 // --- console ----------------------------------------------------------------
 
 constexpr std::uint32_t kSysWrite0 = 0x04;
@@ -106,22 +105,27 @@ constexpr int kExitAssert = 5;
 // console, then exit code 5 through semihosting (so a PIL run fails with the
 // reason instead of newlib's bare abort).
 [[noreturn]] void target_assert_handler(const char* file, int line, const char* expression) {
-  g_line.text("gpsatt-fsw-target: assertion failed: ").text(file).text(":")
-      .number(static_cast<std::uint64_t>(line < 0 ? 0 : line)).text(": ").text(expression).emit();
+  g_line.text("gpsatt-fsw-target: assertion failed: ")
+      .text(file)
+      .text(":")
+      .number(static_cast<std::uint64_t>(line < 0 ? 0 : line))
+      .text(": ")
+      .text(expression)
+      .emit();
   gpsatt_semihost_exit(kExitAssert);
 }
 
 // --- ticks: the DWT cycle counter ------------------------------------------
 
-constexpr std::uintptr_t kDemcr = 0xE000EDFCU;      // Debug Exception and Monitor Control
-constexpr std::uint32_t kDemcrTrcena = 1U << 24;    // enables the DWT and ITM
+constexpr std::uintptr_t kDemcr = 0xE000EDFCU;    // Debug Exception and Monitor Control
+constexpr std::uint32_t kDemcrTrcena = 1U << 24;  // enables the DWT and ITM
 constexpr std::uintptr_t kDwtCtrl = 0xE0001000U;
 constexpr std::uint32_t kDwtCtrlCyccntena = 1U;
 constexpr std::uint32_t kDwtCtrlNocyccnt = 1U << 25;  // no cycle counter implemented
 constexpr std::uintptr_t kDwtCyccnt = 0xE0001004U;
-constexpr std::uintptr_t kDwtLar = 0xE0001FB0U;     // lock access (Cortex-M7)
+constexpr std::uintptr_t kDwtLar = 0xE0001FB0U;  // lock access (Cortex-M7)
 constexpr std::uint32_t kDwtUnlock = 0xC5ACCE55U;
-constexpr std::uint64_t kCoreHz = 25000000U;        // mps2-an500 SYSCLK
+constexpr std::uint64_t kCoreHz = 25000000U;  // mps2-an500 SYSCLK
 
 volatile std::uint32_t& reg(std::uintptr_t address) {
   return *reinterpret_cast<volatile std::uint32_t*>(address);
@@ -200,8 +204,10 @@ int run(int argc, char** argv) {
   const gpsatt::app::Params params{};
   gpsatt::app::ParamField bad = gpsatt::app::ParamField::None;
   if (g_module.configure(params, &bad) != gpsatt::Status::Ok) {
-    g_line.text("gpsatt-fsw-target: error: default parameter ").number(static_cast<std::uint64_t>(bad))
-        .text(" refused").emit();
+    g_line.text("gpsatt-fsw-target: error: default parameter ")
+        .number(static_cast<std::uint64_t>(bad))
+        .text(" refused")
+        .emit();
     return kExitParams;
   }
 
@@ -219,8 +225,12 @@ int run(int argc, char** argv) {
   if (g_module.init(&g_uplink, &g_downlink, ticks, &g_clock) != gpsatt::Status::Ok) {
     return fail("flight module initialisation failed", "", kExitInit);
   }
-  g_line.text("gpsatt-fsw-target: ").text(rx_name).text(" -> ").text(tm_name)
-      .text(cycles ? "; ticks: DWT CYCCNT at 25 MHz" : "; ticks: none (DWT CYCCNT does not count: timings read 0)")
+  g_line.text("gpsatt-fsw-target: ")
+      .text(rx_name)
+      .text(" -> ")
+      .text(tm_name)
+      .text(cycles ? "; ticks: DWT CYCCNT at 25 MHz"
+                   : "; ticks: none (DWT CYCCNT does not count: timings read 0)")
       .emit();
 
   // One step reads at most kReadChunk bytes; the stream ends (the host file's
@@ -246,15 +256,28 @@ int run(int argc, char** argv) {
 
   const auto& c = g_module.counters();
   const auto& tmc = g_module.telemetry().counters();
-  g_line.text("gpsatt-fsw-target: ").number(c.frames).text(" frames: ").number(c.raw_solutions)
-      .text(" raw and ").number(c.cal_solutions).text(" calibrated solutions, ")
-      .number(c.no_solution).text(" epochs without one; packets accepted ")
-      .number(g_module.decoder().accepted_total()).text(", rejected ")
-      .number(g_module.decoder().rejected_total()).emit();
+  g_line.text("gpsatt-fsw-target: ")
+      .number(c.frames)
+      .text(" frames: ")
+      .number(c.raw_solutions)
+      .text(" raw and ")
+      .number(c.cal_solutions)
+      .text(" calibrated solutions, ")
+      .number(c.no_solution)
+      .text(" epochs without one; packets accepted ")
+      .number(g_module.decoder().accepted_total())
+      .text(", rejected ")
+      .number(g_module.decoder().rejected_total())
+      .emit();
   const auto& rep = g_module.calibration().report();
-  g_line.text("gpsatt-fsw-target: calibration ").text(gpsatt::modes::mode_name(g_module.mode()))
-      .text(", LM iterations ").number(rep.lm_iterations).text(", outer iterations ")
-      .number(rep.outer_iteration).text("; telemetry write failures ").number(tmc.write_failures)
+  g_line.text("gpsatt-fsw-target: calibration ")
+      .text(gpsatt::modes::mode_name(g_module.mode()))
+      .text(", LM iterations ")
+      .number(rep.lm_iterations)
+      .text(", outer iterations ")
+      .number(rep.outer_iteration)
+      .text("; telemetry write failures ")
+      .number(tmc.write_failures)
       .emit();
   (void)g_uplink.close();
   if (g_downlink.close() != gpsatt::hal::HalStatus::Ok) {

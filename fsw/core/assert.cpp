@@ -1,6 +1,5 @@
 #include "fsw/core/assert.hpp"
 
-
 namespace gpsatt::core {
 
 namespace {

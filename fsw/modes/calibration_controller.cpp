@@ -6,7 +6,9 @@ namespace gpsatt::modes {
 
 namespace {
 
-bool finite_in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
+bool finite_in(double v, double lo, double hi) {
+  return std::isfinite(v) && v >= lo && v <= hi;
+}
 
 double angle_between(const Quat& a, const Quat& b) {
   return a.angularDistance(b);
@@ -21,8 +23,7 @@ Status validate_controller_params(const ControllerParams& p) {
   if (p.window_epochs < 1 || p.window_epochs > cap::kWindowEpochs) {
     return Status::InvalidArgument;
   }
-  if (p.lm_iterations_per_frame < 1 || p.max_outer_iterations < 1 ||
-      p.max_outer_iterations > 100) {
+  if (p.lm_iterations_per_frame < 1 || p.max_outer_iterations < 1 || p.max_outer_iterations > 100) {
     return Status::InvalidArgument;
   }
   if (!finite_in(p.outer_attitude_tolerance_rad, 0.0, 0.1) ||
@@ -300,8 +301,8 @@ void CalibrationController::train(FrameOutcome* out) {
   report_.last_attitude_change_rad = change;
   const double rel = previous_loss_ > 0.0 ? std::fabs(loss - previous_loss_) / previous_loss_ : 1.0;
   previous_loss_ = loss;
-  const bool settled = change <= params_.outer_attitude_tolerance_rad &&
-                       rel <= params_.outer_loss_tolerance;
+  const bool settled =
+      change <= params_.outer_attitude_tolerance_rad && rel <= params_.outer_loss_tolerance;
   if (s != Status::Ok || settled || report_.outer_iteration > params_.max_outer_iterations) {
     calibrator_.abort_training();
     --report_.outer_iteration;  // the one just started does not count

@@ -33,7 +33,7 @@ Status PhaseBuffer::begin_epoch(double t_s, const Quat* attitude_ref) {
     return Status::Rejected;
   }
   if (attitude_ref != nullptr) {
-    const Vec4 c = attitude_ref->coeffs();
+    const Vec4& c = attitude_ref->coeffs();
     if (!(std::isfinite(c(0)) && std::isfinite(c(1)) && std::isfinite(c(2)) &&
           std::isfinite(c(3))) ||
         std::fabs(c.norm() - 1.0) > kUnitTolerance) {

@@ -9,7 +9,9 @@ void Telemetry::init(hal::Link* link) {
   counters_ = TelemetryCounters{};
 }
 
-void Telemetry::begin_frame() { events_this_frame_.fill(0); }
+void Telemetry::begin_frame() {
+  events_this_frame_.fill(0);
+}
 
 template <typename P>
 Status Telemetry::send_packet(const P& p, hal::Apid apid) {
@@ -33,12 +35,18 @@ Status Telemetry::send_packet(const P& p, hal::Apid apid) {
   return Status::Ok;
 }
 
-Status Telemetry::send(const hal::TmAttitude& p) { return send_packet(p, hal::Apid::TmAttitude); }
-Status Telemetry::send(const hal::TmLos& p) { return send_packet(p, hal::Apid::TmLos); }
+Status Telemetry::send(const hal::TmAttitude& p) {
+  return send_packet(p, hal::Apid::TmAttitude);
+}
+Status Telemetry::send(const hal::TmLos& p) {
+  return send_packet(p, hal::Apid::TmLos);
+}
 Status Telemetry::send(const hal::TmCalibration& p) {
   return send_packet(p, hal::Apid::TmCalibration);
 }
-Status Telemetry::send(const hal::TmHealth& p) { return send_packet(p, hal::Apid::TmHealth); }
+Status Telemetry::send(const hal::TmHealth& p) {
+  return send_packet(p, hal::Apid::TmHealth);
+}
 
 Status Telemetry::event(const hal::GpsTime& t, hal::EventId id, hal::Severity severity,
                         std::uint8_t n_args, double a0, double a1, double a2, double a3) {

@@ -19,7 +19,7 @@
 
 namespace gpsatt::telemetry {
 
-constexpr std::size_t kMaxEventIds = 32;              // ids 0..31 (hal/events.hpp)
+constexpr std::size_t kMaxEventIds = 32;  // ids 0..31 (hal/events.hpp)
 constexpr std::uint8_t kMaxEventsPerIdPerFrame = 4;
 
 struct TelemetryCounters {
@@ -44,8 +44,9 @@ class Telemetry {
   Status send(const hal::TmHealth& p);
 
   // Raises an event with up to four numeric arguments.
-  Status event(const hal::GpsTime& t, hal::EventId id, hal::Severity severity, std::uint8_t n_args = 0,
-               double a0 = 0.0, double a1 = 0.0, double a2 = 0.0, double a3 = 0.0);
+  Status event(const hal::GpsTime& t, hal::EventId id, hal::Severity severity,
+               std::uint8_t n_args = 0, double a0 = 0.0, double a1 = 0.0, double a2 = 0.0,
+               double a3 = 0.0);
 
   const TelemetryCounters& counters() const { return counters_; }
 

@@ -8,8 +8,8 @@
 
 using gpsatt::Status;
 using gpsatt::app::FlightModule;
-using gpsatt::app::Params;
 using gpsatt::app::ParamField;
+using gpsatt::app::Params;
 namespace hal = gpsatt::hal;
 
 namespace {
@@ -56,7 +56,9 @@ FlightModule g_module;  // static storage: the module is large
 BufferLink g_up;
 BufferLink g_down;
 
-hal::GpsTime at(std::uint64_t seconds) { return {1134, seconds * 1000000000ULL}; }
+hal::GpsTime at(std::uint64_t seconds) {
+  return {1134, seconds * 1000000000ULL};
+}
 
 void run_to_end() {
   for (int i = 0; i < 1000; ++i) {
@@ -84,15 +86,14 @@ hal::Measurement measurement(std::uint64_t t, std::uint8_t flags) {
 
 }  // namespace
 
-TEST_GROUP(FlightModule) {
-  void setup() override {
-    g_up = BufferLink{};
-    g_down = BufferLink{};
-    ParamField bad = ParamField::None;
-    CHECK(g_module.configure(Params{}, &bad) == Status::Ok);
-    CHECK(g_module.init(&g_up, &g_down, nullptr, nullptr) == Status::Ok);
-  }
-};
+TEST_GROUP(FlightModule){void setup() override{g_up = BufferLink{};
+g_down = BufferLink{};
+ParamField bad = ParamField::None;
+CHECK(g_module.configure(Params{}, &bad) == Status::Ok);
+CHECK(g_module.init(&g_up, &g_down, nullptr, nullptr) == Status::Ok);
+}
+}
+;
 
 TEST(FlightModule, ConfigureRefusesABadTableAndNamesTheField) {
   Params p;

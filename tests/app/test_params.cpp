@@ -7,8 +7,8 @@
 
 using gpsatt::Status;
 using gpsatt::Vec3;
-using gpsatt::app::Params;
 using gpsatt::app::ParamField;
+using gpsatt::app::Params;
 using gpsatt::app::validate_params;
 
 namespace {

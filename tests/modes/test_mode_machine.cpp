@@ -9,10 +9,14 @@ using gpsatt::modes::Training;
 
 TEST_GROUP(ModeMachine) {
   ModeMachine m;
-  void setup() override { m.init(); }
+  void setup() override {
+    m.init();
+  }
 };
 
-TEST(ModeMachine, StartsCollecting) { CHECK(m.mode() == Mode::Collect); }
+TEST(ModeMachine, StartsCollecting) {
+  CHECK(m.mode() == Mode::Collect);
+}
 
 TEST(ModeMachine, FullWindowStartsTraining) {
   CHECK(m.window_full() == Status::Ok);

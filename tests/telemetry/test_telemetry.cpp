@@ -15,7 +15,9 @@ namespace {
 // A link that records what is written, or refuses it.
 class CaptureLink final : public hal::Link {
  public:
-  hal::IoResult read(std::uint8_t*, std::size_t) override { return {hal::HalStatus::WouldBlock, 0}; }
+  hal::IoResult read(std::uint8_t*, std::size_t) override {
+    return {hal::HalStatus::WouldBlock, 0};
+  }
   hal::IoResult write(const std::uint8_t* buf, std::size_t n) override {
     if (refuse || size + n > bytes.size()) {
       return {hal::HalStatus::IoError, 0};
@@ -41,7 +43,7 @@ TEST_GROUP(Telemetry) {
     g_decoder.configure(hal::telemetry_mask());
   }
   // Decodes everything written so far; returns the number of packets.
-  int decode_all(hal::Packet* last) {
+  int decode_all(hal::Packet * last) {
     int n = 0;
     std::size_t off = 0;
     for (int guard = 0; guard < 100; ++guard) {

@@ -40,7 +40,8 @@ TEST(EvalFigures, PureTenArcminuteRotationAboutXIsMisalignmentTenAlongXAndNoDist
   const Eigen::Matrix3d r = Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitX()).toRotationMatrix();
   const std::vector<Eigen::Vector3d> u = cap_directions(3000, 1);
   std::vector<Eigen::Vector3d> u_hat;
-  for (const auto& v : u) u_hat.push_back(r * v);
+  for (const auto& v : u)
+    u_hat.push_back(r * v);
   const auto f = gpsatt::eval::field_figures(u, u_hat);
   CHECK_TRUE(f.has_value());
   // The figures are first order in du; what a rotation leaves over is of
@@ -49,7 +50,8 @@ TEST(EvalFigures, PureTenArcminuteRotationAboutXIsMisalignmentTenAlongXAndNoDist
   DOUBLES_EQUAL(10.0, f->misalignment(0) * kRadToArcmin, tol);
   DOUBLES_EQUAL(0.0, f->misalignment(1) * kRadToArcmin, tol);
   DOUBLES_EQUAL(0.0, f->misalignment(2) * kRadToArcmin, tol);
-  for (int i = 0; i < 3; ++i) DOUBLES_EQUAL(0.0, f->distortion(i) * kRadToArcmin, tol);
+  for (int i = 0; i < 3; ++i)
+    DOUBLES_EQUAL(0.0, f->distortion(i) * kRadToArcmin, tol);
   UNSIGNED_LONGS_EQUAL(3000, f->samples);
 }
 
@@ -59,7 +61,8 @@ TEST(EvalFigures, RotationAboutAnyAxisIsRecoveredAsThatMisalignment) {
   const Eigen::Matrix3d r = Eigen::AngleAxisd(theta, axis).toRotationMatrix();
   const std::vector<Eigen::Vector3d> u = cap_directions(1500, 2);
   std::vector<Eigen::Vector3d> u_hat;
-  for (const auto& v : u) u_hat.push_back(r * v);
+  for (const auto& v : u)
+    u_hat.push_back(r * v);
   const auto f = gpsatt::eval::field_figures(u, u_hat);
   CHECK_TRUE(f.has_value());
   const double tol = 0.5 * theta * theta * kRadToArcmin;
@@ -98,7 +101,8 @@ TEST(EvalFigures, RandomSmallIndependentRotationsGiveTheDistortionTheirSampleRms
   Eigen::Vector3d rms = Eigen::Vector3d::Zero(), pred = Eigen::Vector3d::Zero();
   for (std::size_t p = 0; p < u.size(); ++p) {
     rms += omega[p].cwiseProduct(omega[p]);
-    const Eigen::Vector3d r = omega[p] - (Eigen::Matrix3d::Identity() - u[p] * u[p].transpose()) * bar;
+    const Eigen::Vector3d r =
+        omega[p] - (Eigen::Matrix3d::Identity() - u[p] * u[p].transpose()) * bar;
     pred += r.cwiseProduct(r);
   }
   rms = (rms / static_cast<double>(u.size())).cwiseSqrt();
@@ -112,7 +116,8 @@ TEST(EvalFigures, RandomSmallIndependentRotationsGiveTheDistortionTheirSampleRms
     // noise of a mean over 4000 samples (about 0.2 arc-minute).
     CHECK(std::fabs(f->misalignment(i)) < 1.0 * kArcmin);
   }
-  CHECK(f->distortion(0) > 5.0 * kArcmin);  // the field is not degenerate: a real distortion was measured
+  CHECK(f->distortion(0) >
+        5.0 * kArcmin);  // the field is not degenerate: a real distortion was measured
 }
 
 TEST(EvalFigures, RefusesAnEmptySampleAndParallelDirections) {
@@ -129,7 +134,8 @@ TEST(EvalFigures, KnownAttitudeOffsetGivesItsAngleAndAxis) {
   const Eigen::Quaterniond q_hat = Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)) * q_true;
   DOUBLES_EQUAL(25.0, gpsatt::eval::attitude_error_angle(q_hat, q_true) * kRadToArcmin, 1e-9);
   const Eigen::Vector3d v = gpsatt::eval::attitude_error_vector(q_hat, q_true) * kRadToArcmin;
-  for (int i = 0; i < 3; ++i) DOUBLES_EQUAL(25.0 * axis(i), v(i), 1e-9);
+  for (int i = 0; i < 3; ++i)
+    DOUBLES_EQUAL(25.0 * axis(i), v(i), 1e-9);
   // The same check through the matrices A_hat A_true^T.
   const Eigen::Matrix3d e = q_hat.toRotationMatrix() * q_true.toRotationMatrix().transpose();
   DOUBLES_EQUAL(angle, Eigen::AngleAxisd(e).angle(), 1e-12);
@@ -140,7 +146,8 @@ TEST(EvalFigures, AttitudeErrorIgnoresQuaternionSignAndScale) {
   Eigen::Quaterniond q_neg = q_true;
   q_neg.coeffs() *= -2.0;  // -2 q: the same rotation
   DOUBLES_EQUAL(0.0, gpsatt::eval::attitude_error_angle(q_neg, q_true), 1e-12);
-  const Eigen::Quaterniond q90 = Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2.0, Eigen::Vector3d::UnitY())) * q_true;
+  const Eigen::Quaterniond q90 =
+      Eigen::Quaterniond(Eigen::AngleAxisd(kPi / 2.0, Eigen::Vector3d::UnitY())) * q_true;
   DOUBLES_EQUAL(kPi / 2.0, gpsatt::eval::attitude_error_angle(q90, q_true), 1e-12);
 }
 
@@ -155,7 +162,8 @@ TEST(EvalFigures, StereographicMapsBoresightToZeroAndTheMaskToRadius1p5345) {
   const Eigen::Vector2d c = gpsatt::eval::stereographic(Eigen::Vector3d::UnitZ());
   DOUBLES_EQUAL(0.0, c.norm(), 0.0);
   const double el = 15.0 * kPi / 180.0;
-  const Eigen::Vector2d m = gpsatt::eval::stereographic(Eigen::Vector3d(std::cos(el), 0.0, std::sin(el)));
+  const Eigen::Vector2d m =
+      gpsatt::eval::stereographic(Eigen::Vector3d(std::cos(el), 0.0, std::sin(el)));
   DOUBLES_EQUAL(2.0 * std::cos(el) / (1.0 + std::sin(el)), m.norm(), 1e-15);
   DOUBLES_EQUAL(1.5345, m.norm(), 2e-4);  // method.md quotes it to four figures (1.53465)
 }
@@ -166,7 +174,7 @@ TEST(EvalStatistics, PercentilesInterpolateLinearlyBetweenOrderStatistics) {
   const std::vector<double> v = {5.0, 1.0, 4.0, 2.0, 3.0};  // unsorted on purpose
   DOUBLES_EQUAL(1.0, *gpsatt::eval::percentile(v, 0.0), 0.0);
   DOUBLES_EQUAL(3.0, *gpsatt::eval::percentile(v, 0.5), 1e-15);
-  DOUBLES_EQUAL(4.2, *gpsatt::eval::percentile(v, 0.8), 1e-12);  // h = 3.2
+  DOUBLES_EQUAL(4.2, *gpsatt::eval::percentile(v, 0.8), 1e-12);   // h = 3.2
   DOUBLES_EQUAL(4.8, *gpsatt::eval::percentile(v, 0.95), 1e-12);  // h = 3.8
   DOUBLES_EQUAL(5.0, *gpsatt::eval::percentile(v, 1.0), 0.0);
   DOUBLES_EQUAL(2.5, *gpsatt::eval::percentile({2.0, 3.0}, 0.5), 1e-15);

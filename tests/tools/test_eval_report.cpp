@@ -21,14 +21,18 @@ gpsatt::eval::Run make_run(bool calibrated) {
   gpsatt::eval::Run run;
   run.scenario.name = "thesis-known";
   const Eigen::Vector3d dirs[4] = {Eigen::Vector3d(0.0, 0.0, 1.0), Eigen::Vector3d(0.8, 0.0, 0.6),
-                                   Eigen::Vector3d(0.0, 0.8, 0.6), Eigen::Vector3d(-0.6, -0.6, 0.52915026)};
-  const Eigen::Matrix3d r_raw = Eigen::AngleAxisd(10.0 * kArcmin, Eigen::Vector3d::UnitX()).toRotationMatrix();
-  const Eigen::Matrix3d r_cal = Eigen::AngleAxisd(2.0 * kArcmin, Eigen::Vector3d::UnitY()).toRotationMatrix();
+                                   Eigen::Vector3d(0.0, 0.8, 0.6),
+                                   Eigen::Vector3d(-0.6, -0.6, 0.52915026)};
+  const Eigen::Matrix3d r_raw =
+      Eigen::AngleAxisd(10.0 * kArcmin, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d r_cal =
+      Eigen::AngleAxisd(2.0 * kArcmin, Eigen::Vector3d::UnitY()).toRotationMatrix();
   for (int k = 0; k < 5; ++k) {
     gpsatt::eval::TruthEpoch e;
     e.t = 300.0 * k;
     e.eval = k > 0;
-    for (int p = 0; p < 4; ++p) e.los[p + 1] = gpsatt::eval::TruthLos{p + 1, dirs[p].normalized()};
+    for (int p = 0; p < 4; ++p)
+      e.los[p + 1] = gpsatt::eval::TruthLos{p + 1, dirs[p].normalized()};
     run.epochs.push_back(e);
     const bool cal = calibrated && k > 1;
     for (int p = 0; p < 4; ++p) {
@@ -66,7 +70,7 @@ TEST(EvalReport, BeforeAndAfterAreOverTheSameCalibratedEpochs) {
   UNSIGNED_LONGS_EQUAL(3, r.after.epochs);
   UNSIGNED_LONGS_EQUAL(12, r.before.los_samples);
   UNSIGNED_LONGS_EQUAL(12, r.after.los_samples);
-  UNSIGNED_LONGS_EQUAL(16, r.raw_all.los_samples);  // raw over all 4 evaluation epochs
+  UNSIGNED_LONGS_EQUAL(16, r.raw_all.los_samples);   // raw over all 4 evaluation epochs
   const double tol = 0.5 * (10.0 * kArcmin) * 10.0;  // second order, arc-minutes
   DOUBLES_EQUAL(10.0, (*r.before.misalignment)(0), tol);
   DOUBLES_EQUAL(2.0, (*r.after.misalignment)(1), tol);
@@ -103,6 +107,8 @@ TEST(EvalReport, ScenarioNamesPickTheirThesisCase) {
   CHECK_TRUE(gpsatt::eval::match_thesis_case("thesis-knownish") == nullptr);
   CHECK_TRUE(gpsatt::eval::match_thesis_case("quick") == nullptr);
   // The thesis data as method.md section 9 gives it.
-  DOUBLES_EQUAL(27.237, *gpsatt::eval::match_thesis_case("thesis-known")->distortion_before[3], 0.0);
-  DOUBLES_EQUAL(13.156, *gpsatt::eval::match_thesis_case("thesis-unknown")->distortion_after[3], 0.0);
+  DOUBLES_EQUAL(27.237, *gpsatt::eval::match_thesis_case("thesis-known")->distortion_before[3],
+                0.0);
+  DOUBLES_EQUAL(13.156, *gpsatt::eval::match_thesis_case("thesis-unknown")->distortion_after[3],
+                0.0);
 }

@@ -12,12 +12,14 @@ using gpsatt::eval::EvalError;
 namespace {
 
 const char* const kTruthHeader =
-    "t_s,phase,prn,ref_x,ref_y,ref_z,body_x,body_y,body_z,qw,qx,qy,qz,sd1_cyc,sd2_cyc,sd3_cyc,mp1_cyc,mp2_cyc,"
+    "t_s,phase,prn,ref_x,ref_y,ref_z,body_x,body_y,body_z,qw,qx,qy,qz,sd1_cyc,sd2_cyc,sd3_cyc,mp1_"
+    "cyc,mp2_cyc,"
     "mp3_cyc,user_x,user_y,user_z,gps_x,gps_y,gps_z\n";
 
 std::string truth_row(double t, const char* phase, int prn, double bx, double by, double bz) {
-  return std::to_string(t) + "," + phase + "," + std::to_string(prn) + ",0,0,1," + std::to_string(bx) + "," +
-         std::to_string(by) + "," + std::to_string(bz) + ",1,0,0,0,0,0,0,0,0,0,7e6,0,0,0,0,2.6e7\n";
+  return std::to_string(t) + "," + phase + "," + std::to_string(prn) + ",0,0,1," +
+         std::to_string(bx) + "," + std::to_string(by) + "," + std::to_string(bz) +
+         ",1,0,0,0,0,0,0,0,0,0,7e6,0,0,0,0,2.6e7\n";
 }
 
 // Expects text to fail parsing as `file` with the given line and a message containing `part`.
@@ -51,34 +53,46 @@ TEST(EvalCsv, ReadsColumnsByNameInAnyOrder) {
 
 TEST(EvalCsv, MissingColumnNamesFileLineAndColumn) {
   const std::string text = "t_s,raw_x,raw_y,raw_z,cal_valid,cal_x,cal_y,cal_z\n0,0,0,1,0,0,0,0\n";
-  expect_error([&] { (void)gpsatt::eval::parse_los("run/los.csv", text); }, 1, "missing column 'prn'");
+  expect_error([&] { (void)gpsatt::eval::parse_los("run/los.csv", text); }, 1,
+               "missing column 'prn'");
 }
 
 TEST(EvalCsv, BadNumberNamesItsLineAndColumn) {
-  const std::string text = "t_s,prn,raw_x,raw_y,raw_z,cal_valid,cal_x,cal_y,cal_z\n"
-                           "0,3,0,0,1,0,0,0,0\n"
-                           "300,4,0,zero,1,0,0,0,0\n";
-  expect_error([&] { (void)gpsatt::eval::parse_los("los.csv", text); }, 3, "column 'raw_y': bad number 'zero'");
+  const std::string text =
+      "t_s,prn,raw_x,raw_y,raw_z,cal_valid,cal_x,cal_y,cal_z\n"
+      "0,3,0,0,1,0,0,0,0\n"
+      "300,4,0,zero,1,0,0,0,0\n";
+  expect_error([&] { (void)gpsatt::eval::parse_los("los.csv", text); }, 3,
+               "column 'raw_y': bad number 'zero'");
 }
 
 TEST(EvalCsv, RejectsNotANumberInfinityWrongFieldCountAndBadFlags) {
   const std::string h = "t_s,prn,raw_x,raw_y,raw_z,cal_valid,cal_x,cal_y,cal_z\n";
-  expect_error([&] { (void)gpsatt::eval::parse_los("l.csv", h + "nan,3,0,0,1,0,0,0,0\n"); }, 2, "bad number");
-  expect_error([&] { (void)gpsatt::eval::parse_los("l.csv", h + "0,3,inf,0,1,0,0,0,0\n"); }, 2, "bad number");
-  expect_error([&] { (void)gpsatt::eval::parse_los("l.csv", h + "0,3,0,0,1,0,0,0\n"); }, 2, "expected 9 fields");
-  expect_error([&] { (void)gpsatt::eval::parse_los("l.csv", h + "0,3,0,0,1,2,0,0,0\n"); }, 2, "expected 0 or 1");
-  expect_error([&] { (void)gpsatt::eval::parse_los("l.csv", h + "0,3.5,0,0,1,0,0,0,0\n"); }, 2, "bad integer");
-  expect_error([&] { (void)gpsatt::eval::parse_los("l.csv", h + "0,3,0,0,2,0,0,0,0\n"); }, 2, "not a unit vector");
+  expect_error([&] { (void)gpsatt::eval::parse_los("l.csv", h + "nan,3,0,0,1,0,0,0,0\n"); }, 2,
+               "bad number");
+  expect_error([&] { (void)gpsatt::eval::parse_los("l.csv", h + "0,3,inf,0,1,0,0,0,0\n"); }, 2,
+               "bad number");
+  expect_error([&] { (void)gpsatt::eval::parse_los("l.csv", h + "0,3,0,0,1,0,0,0\n"); }, 2,
+               "expected 9 fields");
+  expect_error([&] { (void)gpsatt::eval::parse_los("l.csv", h + "0,3,0,0,1,2,0,0,0\n"); }, 2,
+               "expected 0 or 1");
+  expect_error([&] { (void)gpsatt::eval::parse_los("l.csv", h + "0,3.5,0,0,1,0,0,0,0\n"); }, 2,
+               "bad integer");
+  expect_error([&] { (void)gpsatt::eval::parse_los("l.csv", h + "0,3,0,0,2,0,0,0,0\n"); }, 2,
+               "not a unit vector");
   expect_error([&] { (void)gpsatt::eval::parse_los("l.csv", ""); }, 1, "empty file");
 }
 
 TEST(EvalCsv, MissingRunFileIsAClearError) {
-  expect_error([] { (void)gpsatt::eval::load_run("/nonexistent/gpsatt-eval-run"); }, 0, "cannot open");
+  expect_error([] { (void)gpsatt::eval::load_run("/nonexistent/gpsatt-eval-run"); }, 0,
+               "cannot open");
 }
 
 TEST(EvalCsv, TruthPhaseMustBeCalOrEval) {
-  const std::string text = std::string(kTruthHeader) + truth_row(0, "cal", 1, 0, 0, 1) + truth_row(300, "test", 1, 0, 0, 1);
-  expect_error([&] { (void)gpsatt::eval::parse_truth("truth.csv", text); }, 3, "expected cal or eval");
+  const std::string text = std::string(kTruthHeader) + truth_row(0, "cal", 1, 0, 0, 1) +
+                           truth_row(300, "test", 1, 0, 0, 1);
+  expect_error([&] { (void)gpsatt::eval::parse_truth("truth.csv", text); }, 3,
+               "expected cal or eval");
 }
 
 TEST_GROUP(EvalJoin){};
@@ -87,19 +101,20 @@ TEST(EvalJoin, MatchesLosByTimeWithinAMillisecondAndByPrnAndCountsTheRest) {
   gpsatt::eval::Run run;
   const double c = 0.6, s = 0.8;
   run.epochs = gpsatt::eval::parse_truth(
-      "truth.csv", std::string(kTruthHeader) + truth_row(0, "cal", 3, 0, 0, 1) + truth_row(0, "cal", 7, c, 0, s) +
-                       truth_row(300, "eval", 3, 0, c, s) + truth_row(300, "eval", 7, 0, 0, 1) +
-                       truth_row(600, "eval", 9, s, 0, c));
+      "truth.csv", std::string(kTruthHeader) + truth_row(0, "cal", 3, 0, 0, 1) +
+                       truth_row(0, "cal", 7, c, 0, s) + truth_row(300, "eval", 3, 0, c, s) +
+                       truth_row(300, "eval", 7, 0, 0, 1) + truth_row(600, "eval", 9, s, 0, c));
   UNSIGNED_LONGS_EQUAL(3, run.epochs.size());
   CHECK_FALSE(run.epochs[0].eval);
   CHECK_TRUE(run.epochs[1].eval);
-  run.los = gpsatt::eval::parse_los("los.csv",
-                                    "t_s,prn,raw_x,raw_y,raw_z,cal_valid,cal_x,cal_y,cal_z\n"
-                                    "300.0004,7,0,0,1,0,0,0,0\n"   // 0.4 ms late: epoch 300, PRN 7
-                                    "299.9996,3,0,0.6,0.8,1,0,0.6,0.8\n"  // 0.4 ms early: epoch 300, PRN 3
-                                    "300,5,0,0,1,0,0,0,0\n"        // no PRN 5 in truth at 300
-                                    "600.005,9,0,0,1,0,0,0,0\n"    // 5 ms off: no epoch
-                                    "900,9,0,0,1,0,0,0,0\n");      // no epoch at all
+  run.los = gpsatt::eval::parse_los(
+      "los.csv",
+      "t_s,prn,raw_x,raw_y,raw_z,cal_valid,cal_x,cal_y,cal_z\n"
+      "300.0004,7,0,0,1,0,0,0,0\n"          // 0.4 ms late: epoch 300, PRN 7
+      "299.9996,3,0,0.6,0.8,1,0,0.6,0.8\n"  // 0.4 ms early: epoch 300, PRN 3
+      "300,5,0,0,1,0,0,0,0\n"               // no PRN 5 in truth at 300
+      "600.005,9,0,0,1,0,0,0,0\n"           // 5 ms off: no epoch
+      "900,9,0,0,1,0,0,0,0\n");             // no epoch at all
   run.attitude = gpsatt::eval::parse_attitude(
       "attitude.csv",
       "t_s,mode,n_sv,raw_valid,raw_qw,raw_qx,raw_qy,raw_qz,cal_valid,cal_qw,cal_qx,cal_qy,cal_qz\n"
@@ -112,8 +127,10 @@ TEST(EvalJoin, MatchesLosByTimeWithinAMillisecondAndByPrnAndCountsTheRest) {
   for (const auto& j : run.joined_los) {
     UNSIGNED_LONGS_EQUAL(1, j.epoch);
     const long prn = run.los[j.los].prn;
-    if (prn == 7) DOUBLES_EQUAL(1.0, j.u_true.z(), 1e-12);
-    if (prn == 3) DOUBLES_EQUAL(c, j.u_true.y(), 1e-12);
+    if (prn == 7)
+      DOUBLES_EQUAL(1.0, j.u_true.z(), 1e-12);
+    if (prn == 3)
+      DOUBLES_EQUAL(c, j.u_true.y(), 1e-12);
     CHECK_TRUE(prn == 3 || prn == 7);
   }
   CHECK_TRUE(run.attitude_of_epoch[1].has_value());

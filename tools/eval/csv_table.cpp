@@ -14,8 +14,10 @@ namespace {
 std::string trim(const std::string& s) {
   std::size_t b = 0;
   std::size_t e = s.size();
-  while (b < e && (s[b] == ' ' || s[b] == '\t' || s[b] == '\r')) ++b;
-  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r')) --e;
+  while (b < e && (s[b] == ' ' || s[b] == '\t' || s[b] == '\r'))
+    ++b;
+  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r'))
+    --e;
   return s.substr(b, e - b);
 }
 
@@ -54,7 +56,8 @@ CsvTable CsvTable::parse(const std::string& name, const std::string& text) {
   bool have_header = false;
   while (std::getline(in, line)) {
     ++number;
-    if (trim(line).empty()) continue;  // blank lines (a trailing one) carry nothing
+    if (trim(line).empty())
+      continue;  // blank lines (a trailing one) carry nothing
     std::vector<std::string> fields = split(line);
     if (!have_header) {
       t.header_ = fields;
@@ -63,8 +66,8 @@ CsvTable CsvTable::parse(const std::string& name, const std::string& text) {
     }
     if (fields.size() != t.header_.size()) {
       throw EvalError(name, number,
-                      "expected " + std::to_string(t.header_.size()) + " fields (as the header), found " +
-                          std::to_string(fields.size()));
+                      "expected " + std::to_string(t.header_.size()) +
+                          " fields (as the header), found " + std::to_string(fields.size()));
     }
     t.records_.push_back(std::move(fields));
     t.lines_.push_back(number);
@@ -77,14 +80,16 @@ CsvTable CsvTable::parse(const std::string& name, const std::string& text) {
 
 bool CsvTable::has_column(const std::string& header) const {
   for (const std::string& h : header_) {
-    if (h == header) return true;
+    if (h == header)
+      return true;
   }
   return false;
 }
 
 std::size_t CsvTable::column(const std::string& header) const {
   for (std::size_t i = 0; i < header_.size(); ++i) {
-    if (header_[i] == header) return i;
+    if (header_[i] == header)
+      return i;
   }
   throw EvalError(name_, 1, "missing column '" + header + "'");
 }
@@ -115,9 +120,12 @@ long CsvTable::integer(std::size_t r, std::size_t c) const {
 
 bool CsvTable::flag(std::size_t r, std::size_t c) const {
   const std::string& s = records_[r][c];
-  if (s == "1" || s == "true") return true;
-  if (s == "0" || s == "false") return false;
-  throw EvalError(name_, lines_[r], "column '" + header_[c] + "': expected 0 or 1, found '" + s + "'");
+  if (s == "1" || s == "true")
+    return true;
+  if (s == "0" || s == "false")
+    return false;
+  throw EvalError(name_, lines_[r],
+                  "column '" + header_[c] + "': expected 0 or 1, found '" + s + "'");
 }
 
 }  // namespace gpsatt::eval

@@ -9,7 +9,8 @@ namespace gpsatt::eval {
 std::optional<FieldFigures> field_figures(const std::vector<Eigen::Vector3d>& u_true,
                                           const std::vector<Eigen::Vector3d>& u_hat) {
   const std::size_t n = std::min(u_true.size(), u_hat.size());
-  if (n == 0) return std::nullopt;
+  if (n == 0)
+    return std::nullopt;
   const double inv_n = 1.0 / static_cast<double>(n);
 
   Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
@@ -25,7 +26,8 @@ std::optional<FieldFigures> field_figures(const std::vector<Eigen::Vector3d>& u_
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
   const double lo = eig.eigenvalues()(0);
   const double hi = eig.eigenvalues()(2);
-  if (!(hi > 0.0) || !(lo > 1e-9 * hi)) return std::nullopt;
+  if (!(hi > 0.0) || !(lo > 1e-9 * hi))
+    return std::nullopt;
 
   FieldFigures f;
   f.samples = n;
@@ -47,10 +49,12 @@ double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 }
 
 namespace {
-Eigen::Quaterniond error_quaternion(const Eigen::Quaterniond& q_hat, const Eigen::Quaterniond& q_true) {
+Eigen::Quaterniond error_quaternion(const Eigen::Quaterniond& q_hat,
+                                    const Eigen::Quaterniond& q_true) {
   // R(q_hat) R(q_true)^T = R(q_hat q_true*), Hamilton product.
   Eigen::Quaterniond e = q_hat.normalized() * q_true.normalized().conjugate();
-  if (e.w() < 0.0) e.coeffs() = -e.coeffs();  // the shorter of the two equal rotations
+  if (e.w() < 0.0)
+    e.coeffs() = -e.coeffs();  // the shorter of the two equal rotations
   return e;
 }
 }  // namespace
@@ -60,10 +64,12 @@ double attitude_error_angle(const Eigen::Quaterniond& q_hat, const Eigen::Quater
   return 2.0 * std::atan2(e.vec().norm(), e.w());
 }
 
-Eigen::Vector3d attitude_error_vector(const Eigen::Quaterniond& q_hat, const Eigen::Quaterniond& q_true) {
+Eigen::Vector3d attitude_error_vector(const Eigen::Quaterniond& q_hat,
+                                      const Eigen::Quaterniond& q_true) {
   const Eigen::Quaterniond e = error_quaternion(q_hat, q_true);
   const double s = e.vec().norm();
-  if (s == 0.0) return Eigen::Vector3d::Zero();
+  if (s == 0.0)
+    return Eigen::Vector3d::Zero();
   return e.vec() * (2.0 * std::atan2(s, e.w()) / s);
 }
 
@@ -72,17 +78,20 @@ Eigen::Vector2d stereographic(const Eigen::Vector3d& u) {
 }
 
 std::optional<double> percentile(std::vector<double> values, double p) {
-  if (values.empty()) return std::nullopt;
+  if (values.empty())
+    return std::nullopt;
   std::sort(values.begin(), values.end());
   const double pc = std::clamp(p, 0.0, 1.0);
   const double h = static_cast<double>(values.size() - 1) * pc;
   const std::size_t i = static_cast<std::size_t>(std::floor(h));
-  if (i + 1 >= values.size()) return values.back();
+  if (i + 1 >= values.size())
+    return values.back();
   return values[i] + (h - static_cast<double>(i)) * (values[i + 1] - values[i]);
 }
 
 std::optional<Distribution> distribution(const std::vector<double>& values) {
-  if (values.empty()) return std::nullopt;
+  if (values.empty())
+    return std::nullopt;
   Distribution d;
   d.count = values.size();
   d.max = values.front();
@@ -102,14 +111,17 @@ std::optional<Distribution> distribution(const std::vector<double>& values) {
 }
 
 std::optional<MeanStd> mean_std(const std::vector<double>& values) {
-  if (values.empty()) return std::nullopt;
+  if (values.empty())
+    return std::nullopt;
   MeanStd m;
   m.count = values.size();
   double sum = 0.0;
-  for (double v : values) sum += v;
+  for (double v : values)
+    sum += v;
   m.mean = sum / static_cast<double>(values.size());
   double var = 0.0;
-  for (double v : values) var += (v - m.mean) * (v - m.mean);
+  for (double v : values)
+    var += (v - m.mean) * (v - m.mean);
   m.std = std::sqrt(var / static_cast<double>(values.size()));
   return m;
 }

@@ -40,7 +40,8 @@ double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b);
 // normalised, must be non-zero).
 double attitude_error_angle(const Eigen::Quaterniond& q_hat, const Eigen::Quaterniond& q_true);
 // The rotation vector (angle times axis, body frame) of A_hat A_true^T.
-Eigen::Vector3d attitude_error_vector(const Eigen::Quaterniond& q_hat, const Eigen::Quaterniond& q_true);
+Eigen::Vector3d attitude_error_vector(const Eigen::Quaterniond& q_hat,
+                                      const Eigen::Quaterniond& q_true);
 
 // Azimuthal stereographic projection (method.md eq. 5.6) of a unit vector.
 Eigen::Vector2d stereographic(const Eigen::Vector3d& u);
@@ -53,7 +54,7 @@ std::optional<double> percentile(std::vector<double> values, double p);
 
 struct Distribution {
   double p50 = 0.0, p80 = 0.0, p95 = 0.0;
-  double rms = 0.0;   // sqrt(mean x^2)
+  double rms = 0.0;  // sqrt(mean x^2)
   double mean = 0.0;
   double max = 0.0;
   std::size_t count = 0;

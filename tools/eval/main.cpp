@@ -17,7 +17,8 @@ void write_file(const std::string& path, const std::string& text) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
   out << text;
   out.close();
-  if (!out) throw gpsatt::eval::EvalError(path, 0, "cannot write the file");
+  if (!out)
+    throw gpsatt::eval::EvalError(path, 0, "cannot write the file");
 }
 
 int usage() {
@@ -28,7 +29,8 @@ int usage() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 3 || std::string(argv[1]) != "--run") return usage();
+  if (argc != 3 || std::string(argv[1]) != "--run")
+    return usage();
   const std::string dir = argv[2];
   try {
     const gpsatt::eval::Run run = gpsatt::eval::load_run(dir);
@@ -39,11 +41,15 @@ int main(int argc, char** argv) {
     write_file(dir + "/eval_epochs.csv", gpsatt::eval::epoch_samples_csv(report));
     std::fputs(gpsatt::eval::summary_table(report).c_str(), stdout);
     if (report.evaluation_epochs == 0) {
-      std::fprintf(stderr, "gpsatt-eval: warning: %s: no evaluation-phase epoch has telemetry; every figure is null\n",
+      std::fprintf(stderr,
+                   "gpsatt-eval: warning: %s: no evaluation-phase epoch has telemetry; every "
+                   "figure is null\n",
                    dir.c_str());
     }
-    std::fprintf(stderr, "gpsatt-eval: %s: %zu evaluation epochs, %zu calibrated; wrote %s/report.json\n",
-                 report.scenario.name.c_str(), report.evaluation_epochs, report.calibrated_epochs, dir.c_str());
+    std::fprintf(stderr,
+                 "gpsatt-eval: %s: %zu evaluation epochs, %zu calibrated; wrote %s/report.json\n",
+                 report.scenario.name.c_str(), report.evaluation_epochs, report.calibrated_epochs,
+                 dir.c_str());
     return 0;
   } catch (const gpsatt::eval::EvalError& e) {
     std::fprintf(stderr, "%s\n", e.what());

@@ -17,14 +17,15 @@ namespace gpsatt::eval {
 
 // One side (raw or calibrated) over one set of epochs. Arc-minutes.
 struct Side {
-  std::size_t epochs = 0;       // epochs whose attitude enters the attitude error
-  std::size_t los_samples = 0;  // LOS that enter the LOS figures
+  std::size_t epochs = 0;                       // epochs whose attitude enters the attitude error
+  std::size_t los_samples = 0;                  // LOS that enter the LOS figures
   std::optional<Eigen::Vector3d> misalignment;  // per body axis
   std::optional<Eigen::Vector3d> distortion;
-  std::optional<Distribution> los_error;        // angle(u_hat, u_true)
-  std::optional<Distribution> attitude_error;   // angle of A_hat A_true^T
-  std::optional<Eigen::Vector3d> los_error_axis_rms;       // RMS of (u_hat - u_true) per body axis
-  std::optional<Eigen::Vector3d> attitude_error_axis_rms;  // RMS of the error rotation vector per axis
+  std::optional<Distribution> los_error;              // angle(u_hat, u_true)
+  std::optional<Distribution> attitude_error;         // angle of A_hat A_true^T
+  std::optional<Eigen::Vector3d> los_error_axis_rms;  // RMS of (u_hat - u_true) per body axis
+  std::optional<Eigen::Vector3d>
+      attitude_error_axis_rms;  // RMS of the error rotation vector per axis
   // The error rotation vector split into its mean over the epochs (the
   // constant part: in the unknown mode the rotation GPS LOS cannot observe)
   // and the total RMS about that mean.
@@ -38,7 +39,7 @@ struct ByNsv {
   std::optional<MeanStd> after;
 };
 
-struct LosSample {   // one evaluation-phase LOS joined to truth
+struct LosSample {  // one evaluation-phase LOS joined to truth
   double t = 0.0;
   long prn = 0;
   bool compared = false;  // in the before/after sample
@@ -63,7 +64,8 @@ struct Report {
   std::size_t calibrated_epochs = 0;  // of those, with a calibrated attitude
   bool calibrated = false;            // calibrated_epochs > 0
   Side before, after;                 // over the compared epochs; after only when calibrated
-  Side raw_all;                       // raw, over every evaluation epoch (what the thesis's "before" is when nothing is calibrated)
+  Side raw_all;  // raw, over every evaluation epoch (what the thesis's "before" is when nothing is
+                 // calibrated)
   std::vector<ByNsv> by_nsv;
   std::optional<Training> training;
   std::size_t los_rows = 0, los_unmatched = 0, attitude_rows = 0, attitude_unmatched = 0;
@@ -81,7 +83,8 @@ std::string los_samples_csv(const Report& r);    // DIR/eval_los.csv
 std::string epoch_samples_csv(const Report& r);  // DIR/eval_epochs.csv
 
 // The figures of one side from paired samples (exposed for tests).
-Side side_figures(const std::vector<Eigen::Vector3d>& u_true, const std::vector<Eigen::Vector3d>& u_hat,
+Side side_figures(const std::vector<Eigen::Vector3d>& u_true,
+                  const std::vector<Eigen::Vector3d>& u_hat,
                   const std::vector<double>& attitude_error_arcmin,
                   const std::vector<Eigen::Vector3d>& attitude_error_vector_arcmin);
 

@@ -14,8 +14,8 @@ namespace {
 // A direction read from a file: must be close to unit length (the LOS are
 // unit vectors); normalised so that du = u_hat - u_true is a pure direction
 // difference.
-Eigen::Vector3d unit(const CsvTable& t, std::size_t r, std::size_t cx, std::size_t cy, std::size_t cz,
-                     const char* what) {
+Eigen::Vector3d unit(const CsvTable& t, std::size_t r, std::size_t cx, std::size_t cy,
+                     std::size_t cz, const char* what) {
   const Eigen::Vector3d v(t.real(r, cx), t.real(r, cy), t.real(r, cz));
   const double n = v.norm();
   if (!(std::fabs(n - 1.0) < 1e-2)) {
@@ -30,15 +30,17 @@ Eigen::Quaterniond quaternion(const CsvTable& t, std::size_t r, std::size_t cw, 
   const Eigen::Quaterniond q(t.real(r, cw), t.real(r, cx), t.real(r, cy), t.real(r, cz));
   const double n = q.norm();
   if (!(std::fabs(n - 1.0) < 1e-2)) {
-    throw EvalError(t.name(), t.line(r),
-                    std::string(what) + " is not a unit quaternion (norm " + std::to_string(n) + ")");
+    throw EvalError(
+        t.name(), t.line(r),
+        std::string(what) + " is not a unit quaternion (norm " + std::to_string(n) + ")");
   }
   return q.normalized();
 }
 
 std::string read_text(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw EvalError(path, 0, "cannot open the file (missing or unreadable)");
+  if (!in)
+    throw EvalError(path, 0, "cannot open the file (missing or unreadable)");
   std::string s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return s;
 }
@@ -55,8 +57,10 @@ std::optional<std::size_t> find_epoch(const std::vector<TruthEpoch>& epochs, dou
   std::optional<std::size_t> best;
   double best_dt = kTimeTolerance;
   for (int k = 0; k < 2; ++k) {
-    if (k == 0 && it == epochs.end()) continue;
-    if (k == 1 && it == epochs.begin()) continue;
+    if (k == 0 && it == epochs.end())
+      continue;
+    if (k == 1 && it == epochs.begin())
+      continue;
     const auto cand = (k == 0) ? it : std::prev(it);
     const double dt = std::fabs(cand->t - t);
     if (dt <= best_dt) {
@@ -81,9 +85,12 @@ Scenario read_scenario(const std::string& dir) {
       s.name = *name;
       s.name_source = "scenario.toml";
     }
-    if (auto m = tbl["flight"]["calibration_mode"].value<std::string>()) s.calibration_mode = *m;
-    if (auto m = tbl["multipath"]["enabled"].value<bool>()) s.multipath_enabled = *m;
-    if (auto m = tbl["noise"]["enabled"].value<bool>()) s.noise_enabled = *m;
+    if (auto m = tbl["flight"]["calibration_mode"].value<std::string>())
+      s.calibration_mode = *m;
+    if (auto m = tbl["multipath"]["enabled"].value<bool>())
+      s.multipath_enabled = *m;
+    if (auto m = tbl["noise"]["enabled"].value<bool>())
+      s.noise_enabled = *m;
     if (const toml::array* a = tbl["attitude"]["misalignment_deg"].as_array()) {
       if (a->size() == 3) {
         Eigen::Vector3d v;
@@ -93,13 +100,15 @@ Scenario read_scenario(const std::string& dir) {
           ok = ok && x.has_value();
           v(static_cast<Eigen::Index>(i)) = x.value_or(0.0);
         }
-        if (ok) s.misalignment_deg = v;
+        if (ok)
+          s.misalignment_deg = v;
       }
     }
   }
   if (s.name.empty()) {
     std::string d = dir;
-    while (d.size() > 1 && d.back() == '/') d.pop_back();
+    while (d.size() > 1 && d.back() == '/')
+      d.pop_back();
     const std::size_t slash = d.find_last_of('/');
     s.name = (slash == std::string::npos) ? d : d.substr(slash + 1);
     s.name_source = "directory name";
@@ -128,7 +137,8 @@ std::vector<TruthEpoch> parse_truth(const std::string& name, const std::string& 
   for (std::size_t r = 0; r < t.rows(); ++r) {
     const std::string& phase = t.text(r, c_phase);
     if (phase != "cal" && phase != "eval") {
-      throw EvalError(name, t.line(r), "column 'phase': expected cal or eval, found '" + phase + "'");
+      throw EvalError(name, t.line(r),
+                      "column 'phase': expected cal or eval, found '" + phase + "'");
     }
     rows.push_back(Row{t.real(r, c_t), phase == "eval", t.integer(r, c_prn),
                        unit(t, r, c_bx, c_by, c_bz, "body LOS"),
@@ -171,9 +181,11 @@ std::vector<AttitudeRow> parse_attitude(const std::string& name, const std::stri
     a.t = t.real(r, c_t);
     a.n_sv = t.integer(r, c_n);
     a.raw_valid = t.flag(r, c_rv);
-    if (a.raw_valid) a.raw = quaternion(t, r, c_rw, c_rx, c_ry, c_rz, "raw attitude");
+    if (a.raw_valid)
+      a.raw = quaternion(t, r, c_rw, c_rx, c_ry, c_rz, "raw attitude");
     a.cal_valid = t.flag(r, c_cv);
-    if (a.cal_valid) a.cal = quaternion(t, r, c_cw, c_cx, c_cy, c_cz, "calibrated attitude");
+    if (a.cal_valid)
+      a.cal = quaternion(t, r, c_cw, c_cx, c_cy, c_cz, "calibrated attitude");
     out.push_back(a);
   }
   return out;
@@ -194,7 +206,8 @@ std::vector<LosRow> parse_los(const std::string& name, const std::string& text) 
     l.prn = t.integer(r, c_prn);
     l.raw = unit(t, r, c_rx, c_ry, c_rz, "raw LOS");
     l.cal_valid = t.flag(r, c_cv);
-    if (l.cal_valid) l.cal = unit(t, r, c_cx, c_cy, c_cz, "calibrated LOS");
+    if (l.cal_valid)
+      l.cal = unit(t, r, c_cx, c_cy, c_cz, "calibrated LOS");
     out.push_back(l);
   }
   return out;
@@ -216,8 +229,10 @@ Training parse_calibration(const std::string& name, const std::string& text) {
     tr.lm_iterations = std::max(tr.lm_iterations, t.integer(r, c_lm));
     tr.final_loss = t.real(r, c_loss);
     tr.final_state = t.text(r, c_state);
-    if (tr.final_state == "train") ++train_rows;
-    if (tr.final_state == "correct") corrected = true;
+    if (tr.final_state == "train")
+      ++train_rows;
+    if (tr.final_state == "correct")
+      corrected = true;
   }
   tr.frames = train_rows + (corrected ? 1 : 0);
   return tr;
@@ -263,7 +278,8 @@ Run load_run(const std::string& dir) {
   run.epochs = parse_truth(truth, read_text(truth));
   run.attitude = parse_attitude(att, read_text(att));
   run.los = parse_los(los, read_text(los));
-  if (file_exists(cal)) run.training = parse_calibration(cal, read_text(cal));
+  if (file_exists(cal))
+    run.training = parse_calibration(cal, read_text(cal));
   join(run);
   return run;
 }

@@ -22,9 +22,9 @@ struct TruthLos {
 
 struct TruthEpoch {
   double t = 0.0;
-  bool eval = false;  // phase == "eval"
+  bool eval = false;                                      // phase == "eval"
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();  // A_true = R(q)
-  std::map<long, TruthLos> los;  // by PRN
+  std::map<long, TruthLos> los;                           // by PRN
 };
 
 struct AttitudeRow {
@@ -49,7 +49,7 @@ struct LosRow {
 struct Training {
   long frames = 0;            // rows of calibration.csv
   long outer_iterations = 0;  // the largest outer_iteration reported
-  long lm_iterations = 0;     // sum over outer iterations of the largest lm_iteration reported in each
+  long lm_iterations = 0;  // sum over outer iterations of the largest lm_iteration reported in each
   std::optional<double> final_loss;  // loss of the last row
   std::string final_state;
 };
@@ -73,16 +73,16 @@ struct JoinedLos {
 struct Run {
   std::string dir;
   Scenario scenario;
-  std::vector<TruthEpoch> epochs;           // sorted by time
-  std::vector<AttitudeRow> attitude;        // as read
-  std::vector<LosRow> los;                  // as read
-  std::optional<Training> training;         // when calibration.csv exists
+  std::vector<TruthEpoch> epochs;     // sorted by time
+  std::vector<AttitudeRow> attitude;  // as read
+  std::vector<LosRow> los;            // as read
+  std::optional<Training> training;   // when calibration.csv exists
   // Joins.
   std::vector<std::optional<std::size_t>> attitude_of_epoch;  // epoch -> attitude row
   std::vector<JoinedLos> joined_los;
-  std::size_t attitude_unmatched = 0;  // attitude rows with no truth epoch
-  std::size_t los_unmatched = 0;       // LOS rows with no truth (time, PRN)
-  std::size_t attitude_duplicates = 0; // a second attitude row for one epoch (ignored)
+  std::size_t attitude_unmatched = 0;   // attitude rows with no truth epoch
+  std::size_t los_unmatched = 0;        // LOS rows with no truth (time, PRN)
+  std::size_t attitude_duplicates = 0;  // a second attitude row for one epoch (ignored)
 };
 
 // Reads DIR/truth.csv, DIR/attitude.csv, DIR/los.csv (required),

@@ -10,6 +10,8 @@ constexpr std::nullopt_t kNone = std::nullopt;
 // The thesis's results in arc-minutes, copied from docs/method.md section 9
 // (the thesis's tables 6.1 to 6.14 and its CDF plots). Where the table gives
 // only a total (the same raw data as another case), the axes are empty.
+// The table below is laid out as the thesis's tables: not reformatted.
+// clang-format off
 std::array<ThesisCase, 8> make_cases() {
   std::array<ThesisCase, 8> c{};
   c[0] = ThesisCase{"thesis-known", "attitude known", "6.1, 6.2",
@@ -50,6 +52,7 @@ std::array<ThesisCase, 8> make_cases() {
                     kNone, kNone, kNone, kNone, kNone, kNone, ""};
   return c;
 }
+// clang-format on
 
 }  // namespace
 
@@ -62,7 +65,8 @@ const ThesisCase* match_thesis_case(const std::string& scenario_name) {
   const ThesisCase* best = nullptr;
   for (const ThesisCase& c : thesis_cases()) {
     const std::string key = c.key;
-    if (scenario_name == key) return &c;
+    if (scenario_name == key)
+      return &c;
     const std::string prefix = key + "-";
     if (scenario_name.compare(0, prefix.size(), prefix) == 0 &&
         (best == nullptr || key.size() > std::string(best->key).size())) {

@@ -7,7 +7,8 @@
 
 namespace gpsatt::eval {
 
-using Figure4 = std::array<std::optional<double>, 4>;  // x, y, z, total (arc-minutes); empty = not given
+using Figure4 =
+    std::array<std::optional<double>, 4>;  // x, y, z, total (arc-minutes); empty = not given
 
 struct ThesisCase {
   const char* key;     // the scenario name it matches: thesis-known, misalign-x-unknown, ...
@@ -15,10 +16,12 @@ struct ThesisCase {
   const char* tables;  // the thesis's table numbers
   Figure4 misalignment_before, misalignment_after;
   Figure4 distortion_before, distortion_after;
-  std::optional<double> los_error_p80_before, los_error_p80_after;            // read off the CDF plots
-  std::optional<double> attitude_error_p50_before, attitude_error_p50_after;  // read off the CDF plots
-  std::optional<double> attitude_error_after_nsv3, attitude_error_after_nsv4;  // calibrated, mean by n_sv (plots)
-  const char* note;  // string literals: no allocation behind the static table
+  std::optional<double> los_error_p80_before, los_error_p80_after;  // read off the CDF plots
+  std::optional<double> attitude_error_p50_before,
+      attitude_error_p50_after;  // read off the CDF plots
+  std::optional<double> attitude_error_after_nsv3,
+      attitude_error_after_nsv4;  // calibrated, mean by n_sv (plots)
+  const char* note;               // string literals: no allocation behind the static table
 };
 
 // Every case of method.md section 9.

@@ -31,8 +31,8 @@ std::uint64_t steady_us(void* /*context*/) {
 
 int usage(const char* msg) {
   std::fprintf(stderr, "gpsatt-fsw: error: %s\n", msg);
-  std::fprintf(stderr,
-               "usage: gpsatt-fsw --link SPEC --tm FILE [--params FILE] [--dump-calibration DIR]\n");
+  std::fprintf(
+      stderr, "usage: gpsatt-fsw --link SPEC --tm FILE [--params FILE] [--dump-calibration DIR]\n");
   return 2;
 }
 
@@ -97,7 +97,8 @@ int main(int argc, char** argv) {
     } else if (a == "--dump-calibration") {
       ok = value(&dump_dir);
     } else if (a == "-h" || a == "--help") {
-      std::printf("usage: gpsatt-fsw --link SPEC --tm FILE [--params FILE] [--dump-calibration DIR]\n");
+      std::printf(
+          "usage: gpsatt-fsw --link SPEC --tm FILE [--params FILE] [--dump-calibration DIR]\n");
       return 0;
     } else {
       return usage(("unknown argument '" + a + "'").c_str());
@@ -170,8 +171,7 @@ int main(int argc, char** argv) {
       break;
     }
   }
-  const double wall =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const auto& c = g_module.counters();
   const auto& rep = g_module.calibration().report();

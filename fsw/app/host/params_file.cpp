@@ -36,7 +36,8 @@ struct Reader {
     return fail(n, key, "must be a number");
   }
   template <typename T>
-  bool integer(const toml::node& n, const std::string& key, std::int64_t lo, std::int64_t hi, T* out) {
+  bool integer(const toml::node& n, const std::string& key, std::int64_t lo, std::int64_t hi,
+               T* out) {
     if (!n.is_integer()) {
       return fail(n, key, "must be an integer");
     }
@@ -122,11 +123,13 @@ bool read_calibration(Reader& r, const toml::table& t, Params* p) {
       }
       p->calibration_mode = *v == "known" ? CalibrationMode::Known : CalibrationMode::Unknown;
     } else if (k == "hidden_units") {
-      ok = r.integer(node, key, 1, static_cast<std::int64_t>(cap::kMaxHiddenUnits), &p->hidden_units);
+      ok = r.integer(node, key, 1, static_cast<std::int64_t>(cap::kMaxHiddenUnits),
+                     &p->hidden_units);
     } else if (k == "seed") {
       ok = r.integer(node, key, 0, INT64_MAX, &p->network_seed);
     } else if (k == "window_epochs") {
-      ok = r.integer(node, key, 1, static_cast<std::int64_t>(cap::kWindowEpochs), &p->window_epochs);
+      ok =
+          r.integer(node, key, 1, static_cast<std::int64_t>(cap::kWindowEpochs), &p->window_epochs);
     } else if (k == "validation_stride") {
       ok = r.integer(node, key, 0, 100, &p->validation_stride);
     } else if (k == "lm_iterations_per_frame") {
@@ -239,22 +242,38 @@ ParamsFileResult load_params_file(const std::string& path, Params* params) {
 
 const char* param_field_name(ParamField f) {
   switch (f) {
-    case ParamField::None: return "none";
-    case ParamField::Baselines: return "array.baselines_m";
-    case ParamField::LineBias: return "array.line_bias_cycles";
-    case ParamField::EphemerisMaxAge: return "limits.ephemeris_max_age_s";
-    case ParamField::NavigationMaxAge: return "limits.navigation_max_age_s";
-    case ParamField::LosSigma: return "limits.los_sigma_rad";
-    case ParamField::MinChannels: return "limits.min_channels";
-    case ParamField::CalibrationMode: return "calibration.mode";
-    case ParamField::HiddenUnits: return "calibration.hidden_units";
-    case ParamField::WindowEpochs: return "calibration.window_epochs";
-    case ParamField::ValidationStride: return "calibration.validation_stride";
-    case ParamField::LmSettings: return "lm";
-    case ParamField::LmIterationsPerFrame: return "calibration.lm_iterations_per_frame";
-    case ParamField::MaxOuterIterations: return "calibration.max_outer_iterations";
-    case ParamField::OuterAttitudeTolerance: return "calibration.outer_attitude_tolerance_rad";
-    case ParamField::OuterLossTolerance: return "calibration.outer_loss_tolerance";
+    case ParamField::None:
+      return "none";
+    case ParamField::Baselines:
+      return "array.baselines_m";
+    case ParamField::LineBias:
+      return "array.line_bias_cycles";
+    case ParamField::EphemerisMaxAge:
+      return "limits.ephemeris_max_age_s";
+    case ParamField::NavigationMaxAge:
+      return "limits.navigation_max_age_s";
+    case ParamField::LosSigma:
+      return "limits.los_sigma_rad";
+    case ParamField::MinChannels:
+      return "limits.min_channels";
+    case ParamField::CalibrationMode:
+      return "calibration.mode";
+    case ParamField::HiddenUnits:
+      return "calibration.hidden_units";
+    case ParamField::WindowEpochs:
+      return "calibration.window_epochs";
+    case ParamField::ValidationStride:
+      return "calibration.validation_stride";
+    case ParamField::LmSettings:
+      return "lm";
+    case ParamField::LmIterationsPerFrame:
+      return "calibration.lm_iterations_per_frame";
+    case ParamField::MaxOuterIterations:
+      return "calibration.max_outer_iterations";
+    case ParamField::OuterAttitudeTolerance:
+      return "calibration.outer_attitude_tolerance_rad";
+    case ParamField::OuterLossTolerance:
+      return "calibration.outer_loss_tolerance";
   }
   return "unknown";
 }
