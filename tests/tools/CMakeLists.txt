@@ -19,5 +19,5 @@ endif()
 # tools/weights_study.py --quick (docs/weights-study.md): 12 short runs, PNGs and summary checked.
 if(GPSATT_HOST_PROGRAMS AND TARGET gpsatt-sim AND TARGET gpsatt-fsw)
   add_test(NAME weights_study_quick COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/../../tools/weights_study.py --quick --check --bin $<TARGET_FILE_DIR:gpsatt-fsw> --out ${CMAKE_CURRENT_BINARY_DIR}/weights_study)
-  set_tests_properties(weights_study_quick PROPERTIES LABELS "integration;host" TIMEOUT 900)
+  set_tests_properties(weights_study_quick PROPERTIES LABELS "integration;host;slow" TIMEOUT 900)
 endif()
