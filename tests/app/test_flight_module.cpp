@@ -115,11 +115,7 @@ TEST(FlightModule, MeasurementBeforeTheInertialEpochIsCountedNotSolved) {
 }
 
 TEST(FlightModule, MeasurementWithoutNavigationIsCounted) {
-  hal::Telecommand tc;
-  tc.time = at(0);
-  tc.opcode = hal::Opcode::SetInertialEpoch;
-  tc.epoch = at(0);
-  g_up.put(tc);
+  put_inertial_epoch();
   g_up.put(measurement(0, hal::kChannelTracking | hal::kChannelAmbiguityResolved));
   run_to_end();
   UNSIGNED_LONGS_EQUAL(1, g_module.counters().commands_accepted);
@@ -142,16 +138,7 @@ TEST(FlightModule, GarbageAroundPacketsIsDroppedAndCountedAndThePacketsStillArri
 }
 
 TEST(FlightModule, UnusableChannelsAreCountedAndGiveNoSolution) {
-  hal::Telecommand tc;
-  tc.time = at(0);
-  tc.opcode = hal::Opcode::SetInertialEpoch;
-  tc.epoch = at(0);
-  g_up.put(tc);
-  hal::Navigation nav;
-  nav.time = at(0);
-  nav.valid = hal::kNavPositionValid | hal::kNavVelocityValid;
-  nav.position_m = {7.0e6, 0.0, 0.0};
-  g_up.put(nav);
+  put_epoch_and_navigation();
   g_up.put(measurement(0, hal::kChannelTracking));  // ambiguities not resolved
   run_to_end();
   UNSIGNED_LONGS_EQUAL(2, g_module.counters().channels_unusable);
@@ -159,16 +146,7 @@ TEST(FlightModule, UnusableChannelsAreCountedAndGiveNoSolution) {
 }
 
 TEST(FlightModule, ChannelsWithoutEphemerisAreNotUsed) {
-  hal::Telecommand tc;
-  tc.time = at(0);
-  tc.opcode = hal::Opcode::SetInertialEpoch;
-  tc.epoch = at(0);
-  g_up.put(tc);
-  hal::Navigation nav;
-  nav.time = at(0);
-  nav.valid = hal::kNavPositionValid;
-  nav.position_m = {7.0e6, 0.0, 0.0};
-  g_up.put(nav);
+  put_epoch_and_navigation();
   g_up.put(measurement(0, hal::kChannelTracking | hal::kChannelAmbiguityResolved));
   run_to_end();
   UNSIGNED_LONGS_EQUAL(0, g_module.last_frame().n_usable);
