@@ -84,16 +84,38 @@ hal::Measurement measurement(std::uint64_t t, std::uint8_t flags) {
   return m;
 }
 
+// The inertial epoch (t = 0), as the simulator sends it first.
+void put_inertial_epoch() {
+  hal::Telecommand tc;
+  tc.time = at(0);
+  tc.opcode = hal::Opcode::SetInertialEpoch;
+  tc.epoch = at(0);
+  g_up.put(tc);
+}
+
+// The inertial epoch and a receiver position at t = 0.
+void put_epoch_and_navigation() {
+  put_inertial_epoch();
+  hal::Navigation nav;
+  nav.time = at(0);
+  nav.valid = hal::kNavPositionValid | hal::kNavVelocityValid;
+  nav.position_m = {7.0e6, 0.0, 0.0};
+  g_up.put(nav);
+}
+
 }  // namespace
 
-TEST_GROUP(FlightModule){void setup() override{g_up = BufferLink{};
-g_down = BufferLink{};
-ParamField bad = ParamField::None;
-CHECK(g_module.configure(Params{}, &bad) == Status::Ok);
-CHECK(g_module.init(&g_up, &g_down, nullptr, nullptr) == Status::Ok);
-}
-}
-;
+// clang-format off
+TEST_GROUP(FlightModule) {
+  void setup() override {
+    g_up = BufferLink{};
+    g_down = BufferLink{};
+    ParamField bad = ParamField::None;
+    CHECK(g_module.configure(Params{}, &bad) == Status::Ok);
+    CHECK(g_module.init(&g_up, &g_down, nullptr, nullptr) == Status::Ok);
+  }
+};
+// clang-format on
 
 TEST(FlightModule, ConfigureRefusesABadTableAndNamesTheField) {
   Params p;

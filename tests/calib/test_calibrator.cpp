@@ -132,12 +132,15 @@ Calibrator g_calibrator;  // about 196 KB: static, like the flight module's
 
 }  // namespace
 
-TEST_GROUP(Calibrator){void setup() override{g_window.build(99, 1.0);
-g_window.broken_ = kSamples;
-g_window.poisoned_ = false;
-}
-}
-;
+// clang-format off
+TEST_GROUP(Calibrator) {
+  void setup() override {
+    g_window.build(99, 1.0);
+    g_window.broken_ = kSamples;
+    g_window.poisoned_ = false;
+  }
+};
+// clang-format on
 
 TEST(Calibrator, AFreshStaticCalibratorIsAllZeroBytesSoItLivesInBss) {
   // A single non-zero default would move the whole 190 KB object (normal

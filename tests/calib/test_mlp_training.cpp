@@ -50,11 +50,11 @@ std::array<Vec2, kSamples> g_targets;
 
 }  // namespace
 
-TEST_GROUP(MlpTraining){void setup()
-                            override{make_set(2024, kSamples, g_inputs.data(), g_targets.data());
-}
-}
-;
+// clang-format off
+TEST_GROUP(MlpTraining) {
+  void setup() override { make_set(2024, kSamples, g_inputs.data(), g_targets.data()); }
+};
+// clang-format on
 
 TEST(MlpTraining, AnUntrainedNetworkLeavesTheWholeDistortionAsResidual) {
   static MlpFit<kSamples> fit;

@@ -106,12 +106,15 @@ void expect_struct_rejected(const Packet& p, DecodeStatus reason) {
 
 }  // namespace
 
-TEST_GROUP(Decoder){void setup() override{g_dec.configure(all_apids_mask());
-g_got_len = 0;
-g_got_count = 0;
-}
-}
-;
+// clang-format off
+TEST_GROUP(Decoder) {
+  void setup() override {
+    g_dec.configure(all_apids_mask());
+    g_got_len = 0;
+    g_got_count = 0;
+  }
+};
+// clang-format on
 
 // ---- acceptance and flow
 
