@@ -422,6 +422,24 @@ std::string report_markdown(const Report& r) {
   vector_table(o, r, "Mean distortion (eq. 5.5 as restated)", r.before.distortion,
                r.after.distortion, t ? &t->distortion_before : nullptr,
                t ? &t->distortion_after : nullptr);
+  if (r.scenario.calibration_mode && *r.scenario.calibration_mode == "unknown") {
+    o << "In the unknown-attitude (on-board) mode one rigid rotation of the whole LOS field\n"
+         "is unobservable from GPS LOS alone: the epoch attitudes absorb it (method.md\n"
+         "section 6). The calibration therefore cannot remove a mean misalignment that is\n"
+         "such a rotation; the flight module fixes that freedom so that the calibration\n"
+         "adds no net rotation (fsw/modes/README.md). What the after column shows of the\n"
+         "misalignment is the part that is not one rigid rotation; the constant part of the\n"
+         "attitude error below is the rotation left.\n\n";
+    if (r.calibrated && r.after.attitude_error_axis_mean && r.after.attitude_error_rms_about_mean) {
+      const Eigen::Vector3d m = *r.after.attitude_error_axis_mean;
+      char line[200];
+      std::snprintf(line, sizeof line,
+                    "- calibrated attitude error: constant part (%.3f, %.3f, %.3f), |%.3f|; "
+                    "RMS about it %.3f arc-minutes\n\n",
+                    m.x(), m.y(), m.z(), m.norm(), *r.after.attitude_error_rms_about_mean);
+      o << line;
+    }
+  }
 
   o << "### CDF read-outs the thesis quotes (arc-minutes)\n\n";
   o << "| figure | thesis before | thesis after | project before | project after |\n";
