@@ -33,7 +33,7 @@ namespace gpsatt::hal {
 
 enum class [[nodiscard]] DecodeStatus : std::uint8_t{
     NeedMore = 0,  // every byte given was consumed, no packet completed
-    Accepted,      // packet() holds a new checked packet
+    Accepted,      // packet() holds the latest checked packet
     // Rejection reasons (each with its counter, rejections()):
     BadHeader,        // version != 0, wrong type for the APID, no secondary header, not unsegmented
     UnknownApid,      // not an APID of the ICD, or not accepted on this link

@@ -130,7 +130,7 @@ Status FlightModule::init(hal::Link* uplink, hal::Link* downlink, TickSource tic
       {&FlightModule::task_correct, this, "correct", 10000},
       {&FlightModule::task_telemetry, this, "telemetry", 20000},
   };
-  scheduler_.reset_epoch();  // a new run: the next epoch is the first
+  scheduler_.reset_epoch();  // a fresh run: the next epoch is the first
   if (scheduler_.task_count() == 0) {
     for (const scheduler::Task& t : tasks) {
       if (scheduler_.add_task(t) != Status::Ok) {
