@@ -416,26 +416,32 @@ void FlightModule::measure_channel(std::size_t c, const Vec3& user) {
   ++frame_.n_usable;
 }
 
-Status FlightModule::raw_attitude() {
+std::size_t FlightModule::solve_attitude(bool calibrated, attitude::AttitudeSolution* out,
+                                         bool* valid) {
   std::array<attitude::LosPair, cap::kMaxChannels> pairs{};
   std::size_t n = 0;
   for (std::size_t c = 0; c < frame_.n_channels; ++c) {
-    if (frame_.channels[c].usable) {
-      pairs[n].body = frame_.channels[c].raw;
-      pairs[n].ref = frame_.channels[c].ref;
+    const ChannelData& ch = frame_.channels[c];
+    if (ch.usable && (!calibrated || ch.cal_valid)) {
+      pairs[n].body = calibrated ? ch.cal : ch.raw;
+      pairs[n].ref = ch.ref;
       pairs[n].weight = 1.0;
       ++n;
     }
   }
-  if (n < params_.min_channels ||
-      attitude::solve_wahba(pairs.data(), n, params_.los_sigma_rad, &frame_.raw) != Status::Ok) {
+  *valid = n >= params_.min_channels &&
+           attitude::solve_wahba(pairs.data(), n, params_.los_sigma_rad, out) == Status::Ok;
+  return n;
+}
+
+Status FlightModule::raw_attitude() {
+  const std::size_t n = solve_attitude(false, &frame_.raw, &frame_.raw_valid);
+  if (!frame_.raw_valid) {
     ++counters_.no_solution;
     (void)tm_.event(frame_.time, hal::EventId::AttitudeUnavailable, hal::Severity::Warning, 1,
                     static_cast<double>(n));
-    frame_.raw_valid = false;
     return Status::Ok;  // a frame without a solution is normal operation, flagged in telemetry
   }
-  frame_.raw_valid = true;
   ++counters_.raw_solutions;
   return Status::Ok;
 }
@@ -495,31 +501,18 @@ Status FlightModule::correct() {
   if (!controller_.active()) {
     return Status::Ok;
   }
-  std::array<attitude::LosPair, cap::kMaxChannels> pairs{};
-  std::size_t n = 0;
   for (std::size_t c = 0; c < frame_.n_channels; ++c) {
     ChannelData& ch = frame_.channels[c];
-    if (!ch.usable) {
-      continue;
-    }
     Vec3 cal;
-    if (controller_.correct(ch.raw, &cal) != Status::Ok) {
-      continue;
+    if (ch.usable && controller_.correct(ch.raw, &cal) == Status::Ok) {
+      ch.cal = cal.normalized();
+      ch.cal_valid = true;
     }
-    ch.cal = cal.normalized();
-    ch.cal_valid = true;
-    pairs[n].body = ch.cal;
-    pairs[n].ref = ch.ref;
-    pairs[n].weight = 1.0;
-    ++n;
   }
-  if (n < params_.min_channels ||
-      attitude::solve_wahba(pairs.data(), n, params_.los_sigma_rad, &frame_.cal) != Status::Ok) {
-    frame_.cal_valid = false;
-    return Status::Ok;
+  (void)solve_attitude(true, &frame_.cal, &frame_.cal_valid);  // validity is in the frame
+  if (frame_.cal_valid) {
+    ++counters_.cal_solutions;
   }
-  frame_.cal_valid = true;
-  ++counters_.cal_solutions;
   return Status::Ok;
 }
 

@@ -108,6 +108,9 @@ class FlightModule {
   Status correct();
   Status send_telemetry();
   void raise_outcome(const modes::FrameOutcome& o);
+  // Wahba on the frame's usable channels, raw or calibrated LOS; returns the
+  // number of LOS used, *valid whether a solution was found.
+  std::size_t solve_attitude(bool calibrated, attitude::AttitudeSolution* out, bool* valid);
   modes::ControllerParams controller_params() const;
   void report_rejections(const hal::GpsTime& t);
 
