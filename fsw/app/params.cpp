@@ -1,20 +1,12 @@
 #include "fsw/app/params.hpp"
 
+#include "fsw/core/finite.hpp"
+
 #include <cmath>
 
 namespace gpsatt::app {
 
 namespace {
-
-bool finite_in(double v, double lo, double hi) {
-  return std::isfinite(v) && v >= lo && v <= hi;
-}
-
-// Component by component: Eigen's allFinite() computes x - x, which raises
-// FE_INVALID on an infinity.
-bool finite3(const Vec3& a) {
-  return std::isfinite(a.x()) && std::isfinite(a.y()) && std::isfinite(a.z());
-}
 
 ParamField first_bad(const Params& p) {
   for (std::size_t i = 0; i < cap::kBaselines; ++i) {

@@ -1,5 +1,7 @@
 #include "fsw/attitude/attitude.hpp"
 
+#include "fsw/core/finite.hpp"
+
 #include "fsw/attitude/jacobi.hpp"
 
 #include <cmath>
@@ -7,10 +9,6 @@
 namespace gpsatt::attitude {
 
 namespace {
-
-bool finite3(const Vec3& v) {
-  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
-}
 
 bool is_unit(const Vec3& v) {
   return finite3(v) && std::fabs(v.norm() - 1.0) <= kUnitTolerance;

@@ -1,5 +1,7 @@
 #include "fsw/calib/calibrator.hpp"
 
+#include "fsw/core/finite.hpp"
+
 #include "fsw/core/assert.hpp"
 #include "fsw/los/los.hpp"
 
@@ -8,10 +10,6 @@
 namespace gpsatt::calib {
 
 namespace {
-
-bool finite_vec(const Vec3& v) {
-  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
-}
 
 bool all_finite(const double* p, std::size_t n) {
   for (std::size_t i = 0; i < n && i < cap::kMaxMlpParameters; ++i) {
@@ -178,8 +176,7 @@ Status Calibrator::build_index(const WindowSource* source) {
     WindowSample s;
     Vec2 xy;
     const bool usable = source->sample(i, &s) == Status::Ok && s.epoch < cap::kWindowEpochs &&
-                        attitude_set_[s.epoch] && finite_vec(s.measured) &&
-                        finite_vec(s.reference) &&
+                        attitude_set_[s.epoch] && finite3(s.measured) && finite3(s.reference) &&
                         los::to_stereographic(s.measured, &xy) == Status::Ok &&
                         los::to_stereographic(rotate(s.epoch, s.reference), &xy) == Status::Ok;
     if (!usable) {
@@ -341,7 +338,7 @@ Status Calibrator::correct(const Vec3& measured, Vec3* corrected) {
   GPSATT_ASSERT(corrected != nullptr);
   *corrected = measured;
   Vec2 xy;
-  if (!finite_vec(measured) || los::to_stereographic(measured, &xy) != Status::Ok) {
+  if (!finite3(measured) || los::to_stereographic(measured, &xy) != Status::Ok) {
     ++report_.correction_rejects;
     return Status::InvalidArgument;
   }

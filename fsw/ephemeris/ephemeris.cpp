@@ -1,5 +1,7 @@
 #include "fsw/ephemeris/ephemeris.hpp"
 
+#include "fsw/core/finite.hpp"
+
 #include <cmath>
 
 namespace gpsatt::ephemeris {
@@ -21,12 +23,6 @@ bool all_finite(const BroadcastElements& e) {
     }
   }
   return true;
-}
-
-// Component-wise, without arithmetic on the values: Eigen's allFinite()
-// subtracts, which raises FE_INVALID on an infinity.
-bool finite3(const Vec3& v) {
-  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
 }
 
 // Rotation of a vector by angle a about z (R3(-a) in the frame-rotation convention).

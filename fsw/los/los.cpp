@@ -1,15 +1,12 @@
 #include "fsw/los/los.hpp"
 
+#include "fsw/core/finite.hpp"
+
 #include <cmath>
 
 namespace gpsatt::los {
 
 namespace {
-
-// Component checks without arithmetic (Eigen's allFinite() raises FE_INVALID on inf).
-bool finite3(const Vec3& v) {
-  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
-}
 
 // Relative size of det(N) below which the x-y baselines do not span the plane.
 constexpr double kMinRelativeDeterminant = 1e-9;

@@ -1,14 +1,12 @@
 #include "fsw/modes/calibration_controller.hpp"
 
+#include "fsw/core/finite.hpp"
+
 #include <cmath>
 
 namespace gpsatt::modes {
 
 namespace {
-
-bool finite_in(double v, double lo, double hi) {
-  return std::isfinite(v) && v >= lo && v <= hi;
-}
 
 double angle_between(const Quat& a, const Quat& b) {
   return a.angularDistance(b);

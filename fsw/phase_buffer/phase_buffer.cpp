@@ -1,5 +1,7 @@
 #include "fsw/phase_buffer/phase_buffer.hpp"
 
+#include "fsw/core/finite.hpp"
+
 #include "fsw/core/assert.hpp"
 
 #include <cmath>
@@ -10,10 +12,6 @@ namespace {
 
 constexpr double kUnitTolerance = 1e-6;
 constexpr double kMaxAbsSdCycles = 1e6;  // also keeps the float conversion finite
-
-bool finite3(const Vec3& v) {
-  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
-}
 
 bool is_unit(const Vec3& v) {
   return finite3(v) && std::fabs(v.norm() - 1.0) <= kUnitTolerance;
