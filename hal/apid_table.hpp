@@ -31,7 +31,7 @@ constexpr std::size_t kMeasurementFixed = 2;
 constexpr std::size_t kLosFixed = 1;
 
 constexpr ApidInfo kApids[kApidCount] = {
-    {Apid::Measurement, false, 2, 2 + 12 * 60, true, "measurement",
+    {Apid::Measurement, false, 2, 2 + 12 * 116, true, "measurement",
      &time_of<&Packet::Body::measurement>},
     {Apid::Navigation, false, 49, 49, true, "navigation", &time_of<&Packet::Body::navigation>},
     {Apid::Ephemeris, false, 133, 133, true, "ephemeris", &time_of<&Packet::Body::ephemeris>},

@@ -64,28 +64,60 @@ void put_all(Writer* w, const std::array<double, N>& v) {
   }
 }
 
+// One channel of format 0 (version 1): flags, the channel's slip count, C/N0, sd.
+void put_channel_v1(Writer* w, const MeasurementChannel& c) {
+  w->u8(c.prn);
+  w->u8(c.flags);
+  w->u8(c.cycle_slips);
+  w->u8(0);
+  put_all(w, c.cn0_dbhz);
+  put_all(w, c.sd_cycles);
+}
+
+// One channel of format 1 or 2: the per-antenna block, then the format's values.
+void put_channel_v2(Writer* w, const MeasurementChannel& c, std::uint8_t format) {
+  w->u8(c.prn);
+  w->u8(c.flags);
+  for (std::size_t a = 0; a < kAntennas; ++a) {
+    w->u8(c.antenna_status[a]);
+  }
+  for (std::size_t a = 0; a < kAntennas; ++a) {
+    w->u8(c.antenna_slips[a]);
+  }
+  for (std::size_t a = 0; a < kAntennas; ++a) {
+    w->u16(c.lock_time_s[a]);
+  }
+  w->u16(0);  // reserved
+  put_all(w, c.cn0_dbhz);
+  if (format == kFormatSingleDifferences) {
+    put_all(w, c.sd_cycles);
+  } else {
+    put_all(w, c.phase_cycles);
+    put_all(w, c.pseudorange_m);
+  }
+}
+
 }  // namespace
 
 EncodeResult encode(const Measurement& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
-  if (p.n_channels > kMaxChannels || !time_ok(p.time)) {
+  const std::size_t size = measurement_channel_bytes(p.format);
+  if (p.n_channels > kMaxChannels || size == 0 || !time_ok(p.time)) {
     return kInvalid;
   }
   Writer w{};
   Frame f{out, cap, 0};
-  if (!begin(Apid::Measurement, p.time, seq,
-             detail::kMeasurementFixed + p.n_channels * kMeasurementChannelBytes, &f, &w)) {
+  if (!begin(Apid::Measurement, p.time, seq, detail::kMeasurementFixed + p.n_channels * size, &f,
+             &w)) {
     return kTooSmall;
   }
   w.u8(p.n_channels);
-  w.u8(0);
+  w.u8(p.format);
   for (std::size_t i = 0; i < p.n_channels; ++i) {  // bounded by kMaxChannels
-    const MeasurementChannel& c = p.channels[i];
-    w.u8(c.prn);
-    w.u8(c.flags);
-    w.u8(c.cycle_slips);
-    w.u8(0);
-    put_all(&w, c.cn0_dbhz);
-    put_all(&w, c.sd_cycles);
+    if (p.format == kFormatV1) {
+      put_channel_v1(&w, p.channels[i]);
+    } else {
+      put_channel_v2(&w, p.channels[i], p.format);
+    }
   }
   return finish(&w, f.total);
 }

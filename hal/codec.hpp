@@ -21,11 +21,22 @@ constexpr std::size_t kPrimaryHeaderBytes = 6;
 constexpr std::size_t kSecondaryHeaderBytes = 10;
 constexpr std::size_t kHeaderBytes = kPrimaryHeaderBytes + kSecondaryHeaderBytes;
 constexpr std::size_t kCrcBytes = 2;
-constexpr std::size_t kMeasurementChannelBytes = 60;
+// MEASUREMENT channel sizes by format (ICD section 3.1).
+constexpr std::size_t kMeasurementChannelBytes = 60;      // format 0 (version 1)
+constexpr std::size_t kMeasurementChannelBytesV2 = 76;    // format 1
+constexpr std::size_t kMeasurementChannelBytesRaw = 116;  // format 2, the largest
 constexpr std::size_t kLosChannelBytes = 50;
-// The longest packet of any APID (a 12-channel MEASUREMENT).
+// The channel size of a MEASUREMENT format, 0 for an unknown one.
+constexpr std::size_t measurement_channel_bytes(std::uint8_t format) {
+  return format == kFormatV1                  ? kMeasurementChannelBytes
+         : format == kFormatSingleDifferences ? kMeasurementChannelBytesV2
+         : format == kFormatRawPhase          ? kMeasurementChannelBytesRaw
+                                              : 0;
+}
+// The longest packet of any APID (a 12-channel format-2 MEASUREMENT): 1412.
 constexpr std::size_t kMaxPacketBytes =
-    kHeaderBytes + 2 + kMaxChannels * kMeasurementChannelBytes + kCrcBytes;
+    kHeaderBytes + 2 + kMaxChannels * kMeasurementChannelBytesRaw + kCrcBytes;
+static_assert(kMaxPacketBytes == 1412, "ICD section 2: the largest packet");
 
 struct [[nodiscard]] EncodeResult {
   HalStatus status;

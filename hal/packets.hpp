@@ -64,20 +64,50 @@ constexpr bool operator<(const GpsTime& a, const GpsTime& b) {
 
 // ---------------------------------------------------------------- receiver -> flight
 
-constexpr std::uint8_t kChannelTracking = 0x01;           // carrier locked on all antennas
-constexpr std::uint8_t kChannelAmbiguityResolved = 0x02;  // integer ambiguities fixed
-constexpr std::uint8_t kChannelFlagsMask = 0x03;          // other bits must be zero
+// MEASUREMENT formats (ICD section 3.1, user data byte 1).
+constexpr std::uint8_t kFormatV1 = 0;                 // version 1: one tracking flag a channel
+constexpr std::uint8_t kFormatSingleDifferences = 1;  // version 2, resolved single differences
+constexpr std::uint8_t kFormatRawPhase = 2;           // version 2, raw phase and pseudorange
+constexpr std::uint8_t kMeasurementFormats = 3;       // formats 0..2
 
+// Channel flags. Format 0: kChannelTracking | kChannelAmbiguityResolved;
+// format 1: kChannelAmbiguityResolved only; format 2: none.
+constexpr std::uint8_t kChannelTracking = 0x01;  // format 0: carrier locked on all antennas
+constexpr std::uint8_t kChannelAmbiguityResolved = 0x02;  // integer ambiguities fixed
+constexpr std::uint8_t kChannelFlagsMask = 0x03;          // format 0: other bits must be zero
+
+// Per-antenna status (formats 1 and 2; a format-0 packet is converted).
+constexpr std::uint8_t kAntennaTracking = 0x01;   // carrier tracking
+constexpr std::uint8_t kAntennaLostLock = 0x02;   // lost lock since the previous epoch (LLI bit 0)
+constexpr std::uint8_t kAntennaHalfCycle = 0x04;  // half-cycle ambiguity not resolved (LLI bit 1)
+constexpr std::uint8_t kAntennaStatusMask = 0x07;
+
+// Pseudorange sanity bounds, m (formats 2; 0 = none): LEO to GPS, ICD 3.1.
+constexpr double kMinPseudorangeM = 1.9e7;
+constexpr double kMaxPseudorangeM = 3.0e7;
+
+// One channel of any format. Format 0 fills flags, cycle_slips, cn0_dbhz
+// and sd_cycles; the decoder converts it to the per-antenna fields too
+// (ICD section 3.1: status kAntennaTracking on all four antennas or none,
+// the slip count to antenna 0, lock time 0). Formats 1 and 2 leave
+// cycle_slips 0; format 1 fills sd_cycles, format 2 phase_cycles and
+// pseudorange_m (the other format's arrays stay 0).
 struct MeasurementChannel {
   std::uint8_t prn = 0;          // 1..32
-  std::uint8_t flags = 0;        // kChannelTracking | kChannelAmbiguityResolved
-  std::uint8_t cycle_slips = 0;  // count since the channel started tracking (wraps at 255)
-  std::array<double, kAntennas> cn0_dbhz{};    // per antenna 0..3, dB-Hz, [0, 100]
-  std::array<double, kBaselines> sd_cycles{};  // antenna k minus antenna 0, k = 1..3, cycles
+  std::uint8_t flags = 0;        // kChannelTracking | kChannelAmbiguityResolved (see above)
+  std::uint8_t cycle_slips = 0;  // format 0: count since the channel started tracking (wraps)
+  std::array<std::uint8_t, kAntennas> antenna_status{};  // kAntennaTracking | LostLock | HalfCycle
+  std::array<std::uint8_t, kAntennas> antenna_slips{};   // slips since it began tracking (wraps)
+  std::array<std::uint16_t, kAntennas> lock_time_s{};    // s, saturating at 65535; 0 unknown
+  std::array<double, kAntennas> cn0_dbhz{};              // per antenna 0..3, dB-Hz, [0, 100]
+  std::array<double, kBaselines> sd_cycles{};     // antenna k minus antenna 0, k = 1..3, cycles
+  std::array<double, kAntennas> phase_cycles{};   // format 2: carrier phase, cycles
+  std::array<double, kAntennas> pseudorange_m{};  // format 2: m, 0 or [1.9e7, 3.0e7]
 };
 
 struct Measurement {
   GpsTime time;                 // the epoch of the carrier phases
+  std::uint8_t format = 0;      // kFormatV1, kFormatSingleDifferences, kFormatRawPhase
   std::uint8_t n_channels = 0;  // 0..12
   std::array<MeasurementChannel, kMaxChannels> channels{};
 };

@@ -19,36 +19,108 @@ using detail::Reader;
 
 constexpr double kTwoPi = 6.283185307179586;
 
+// Format 0 (version 1): reads one channel and converts it to the
+// per-antenna fields (ICD section 3.1, "Conversion of a format-0 packet").
+DecodeStatus parse_channel_v1(Reader* r, MeasurementChannel* c) {
+  c->prn = r->u8();
+  c->flags = r->u8();
+  c->cycle_slips = r->u8();
+  const std::uint8_t res = r->u8();
+  get_all(r, &c->cn0_dbhz);
+  get_all(r, &c->sd_cycles);
+  if ((c->flags & static_cast<std::uint8_t>(~kChannelFlagsMask)) != 0U || res != 0U) {
+    return DecodeStatus::ValueOutOfRange;
+  }
+  const std::uint8_t status = (c->flags & kChannelTracking) != 0U ? kAntennaTracking : 0U;
+  c->antenna_status.fill(status);
+  c->antenna_slips = {c->cycle_slips, 0, 0, 0};  // the master's slip moves every sd
+  return DecodeStatus::Accepted;
+}
+
+bool tracks(const MeasurementChannel& c, std::size_t a) {
+  return (c.antenna_status[a] & kAntennaTracking) != 0U;
+}
+
+// Formats 1 and 2: the per-antenna block and the format's values, then
+// every range of ICD section 3.1 (finiteness before any comparison).
+DecodeStatus parse_channel_v2(Reader* r, std::uint8_t format, MeasurementChannel* c) {
+  c->prn = r->u8();
+  c->flags = r->u8();
+  for (std::size_t a = 0; a < kAntennas; ++a) {
+    c->antenna_status[a] = r->u8();
+  }
+  for (std::size_t a = 0; a < kAntennas; ++a) {
+    c->antenna_slips[a] = r->u8();
+  }
+  for (std::size_t a = 0; a < kAntennas; ++a) {
+    c->lock_time_s[a] = r->u16();
+  }
+  const std::uint16_t res = r->u16();
+  get_all(r, &c->cn0_dbhz);
+  const bool sd = format == kFormatSingleDifferences;
+  if (sd) {
+    get_all(r, &c->sd_cycles);
+  } else {
+    get_all(r, &c->phase_cycles);
+    get_all(r, &c->pseudorange_m);
+  }
+  const std::uint8_t flags_mask = sd ? kChannelAmbiguityResolved : 0U;
+  if ((c->flags & static_cast<std::uint8_t>(~flags_mask)) != 0U || res != 0U) {
+    return DecodeStatus::ValueOutOfRange;
+  }
+  for (std::size_t a = 0; a < kAntennas; ++a) {
+    if ((c->antenna_status[a] & static_cast<std::uint8_t>(~kAntennaStatusMask)) != 0U) {
+      return DecodeStatus::ValueOutOfRange;
+    }
+  }
+  if (!all_finite(c->cn0_dbhz) || !all_finite(c->sd_cycles) || !all_finite(c->phase_cycles) ||
+      !all_finite(c->pseudorange_m)) {
+    return DecodeStatus::NotFinite;
+  }
+  for (std::size_t a = 0; a < kAntennas; ++a) {
+    const bool on = tracks(*c, a);
+    if (!on && (c->cn0_dbhz[a] != 0.0 || c->phase_cycles[a] != 0.0)) {
+      return DecodeStatus::ValueOutOfRange;  // a value from an antenna that does not track
+    }
+    const double pr = c->pseudorange_m[a];
+    if (pr != 0.0 && (pr < kMinPseudorangeM || pr > kMaxPseudorangeM)) {
+      return DecodeStatus::ValueOutOfRange;
+    }
+  }
+  for (std::size_t k = 0; k < kBaselines; ++k) {
+    if (c->sd_cycles[k] != 0.0 && !(tracks(*c, 0) && tracks(*c, k + 1U))) {
+      return DecodeStatus::ValueOutOfRange;  // a difference without both antennas
+    }
+  }
+  return all_within(c->phase_cycles, 1e12) ? DecodeStatus::Accepted : DecodeStatus::ValueOutOfRange;
+}
+
 DecodeStatus parse_measurement(Reader* r, std::size_t user, Measurement* m) {
   m->n_channels = r->u8();
-  const std::uint8_t reserved = r->u8();
+  m->format = r->u8();
   if (m->n_channels > kMaxChannels) {
     return DecodeStatus::TooManyChannels;
   }
-  if (user != detail::kMeasurementFixed + m->n_channels * kMeasurementChannelBytes) {
-    return DecodeStatus::BadLength;
+  if (m->format >= kMeasurementFormats) {
+    return DecodeStatus::ValueOutOfRange;  // a format this decoder does not know
   }
-  if (reserved != 0U) {
-    return DecodeStatus::ValueOutOfRange;
+  if (user != detail::kMeasurementFixed + m->n_channels * measurement_channel_bytes(m->format)) {
+    return DecodeStatus::BadLength;
   }
   std::uint32_t seen = 0;
   for (std::size_t i = 0; i < m->n_channels; ++i) {  // bounded by kMaxChannels
     MeasurementChannel& c = m->channels[i];
-    c.prn = r->u8();
-    c.flags = r->u8();
-    c.cycle_slips = r->u8();
-    const std::uint8_t res = r->u8();
-    get_all(r, &c.cn0_dbhz);
-    get_all(r, &c.sd_cycles);
+    const DecodeStatus f =
+        m->format == kFormatV1 ? parse_channel_v1(r, &c) : parse_channel_v2(r, m->format, &c);
     const DecodeStatus p = detail::check_prn(c.prn, &seen);
     if (p != DecodeStatus::Accepted) {
       return p;
     }
-    if ((c.flags & static_cast<std::uint8_t>(~kChannelFlagsMask)) != 0U || res != 0U) {
-      return DecodeStatus::ValueOutOfRange;
+    if (f != DecodeStatus::Accepted) {
+      return f;
     }
     if (!all_finite(c.cn0_dbhz) || !all_finite(c.sd_cycles)) {
-      return DecodeStatus::NotFinite;
+      return DecodeStatus::NotFinite;  // format 0 (formats 1 and 2: already refused)
     }
     for (std::size_t a = 0; a < kAntennas; ++a) {
       if (c.cn0_dbhz[a] < 0.0 || c.cn0_dbhz[a] > 100.0) {

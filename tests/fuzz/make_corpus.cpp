@@ -82,6 +82,84 @@ int main(int argc, char** argv) {
     }
     ok = ok && save(dir, "receiver_epochs.bin", v);
   }
+  // MEASUREMENT version 2 (ICD section 3.1): formats 1 and 2 alone, the
+  // largest packet (12 channels of format 2, 1412 bytes), and a stream of
+  // every range's boundary, each value on it (accepted) then just past it
+  // (refused), formats 0, 1, 2 interleaved.
+  for (std::uint8_t f = kFormatSingleDifferences; f <= kFormatRawPhase; ++f) {
+    test::make_measurement_v2(f, 5, 600.0, &p);
+    std::vector<std::uint8_t> v{0};
+    append(&v, p);
+    ok = ok && save(dir, "single_measurement_format" + std::to_string(f) + ".bin", v);
+  }
+  {
+    test::make_measurement_v2(kFormatRawPhase, 12, 900.0, &p);
+    std::vector<std::uint8_t> v{11};
+    append(&v, p);
+    ok = ok && save(dir, "measurement_format2_12_channels.bin", v);
+  }
+  {
+    // Files of at most 1500 bytes (tools/gpsatt fuzz runs with -max_len=1500).
+    std::vector<std::uint8_t> v{0};
+    int part = 0;
+    const auto add = [&]() {
+      std::uint8_t b[kMaxPacketBytes];
+      const EncodeResult e = encode(p, b, sizeof(b));
+      if (!e.ok()) {
+        std::fprintf(stderr, "gpsatt-fuzz-corpus: encode failed\n");
+        std::exit(1);
+      }
+      if (v.size() + e.size > 1500) {
+        char name[64];
+        std::snprintf(name, sizeof name, "measurement_boundaries_%02d.bin", part++);
+        ok = ok && save(dir, name, v);
+        v.assign(1, 0);
+      }
+      v.insert(v.end(), b, b + e.size);
+    };
+    double t = 2000.0;
+    const auto next = [&](std::uint8_t format) {
+      if (format == kFormatV1) {
+        test::make_measurement(3, t, &p);
+      } else {
+        test::make_measurement_v2(format, 3, t, &p);
+      }
+      t += 1.0;
+      return &p.body.measurement.channels[0];
+    };
+    const double cn0[4] = {0.0, 100.0, -0.0, 100.00000000000001};
+    const double sd[4] = {1e6, -1e6, 1.0000000001e6, -1.0000000001e6};
+    const double phase[4] = {1e12, -1e12, 1.0000001e12, -1.0000001e12};
+    const double pr[6] = {0.0, kMinPseudorangeM, kMaxPseudorangeM, 1.8999999e7, 3.0000001e7, -2e7};
+    for (std::size_t k = 0; k < 4; ++k) {
+      next(kFormatV1)->cn0_dbhz[1] = cn0[k];
+      add();
+      next(kFormatSingleDifferences)->cn0_dbhz[1] = cn0[k];
+      add();
+      next(kFormatSingleDifferences)->sd_cycles[k % 3] = sd[k];
+      add();
+      next(kFormatV1)->sd_cycles[k % 3] = sd[k];
+      add();
+      next(kFormatRawPhase)->phase_cycles[k] = phase[k];
+      add();
+    }
+    for (std::size_t k = 0; k < 6; ++k) {
+      next(kFormatRawPhase)->pseudorange_m[k % 4] = pr[k];
+      add();
+    }
+    for (std::uint8_t f = kFormatSingleDifferences; f <= kFormatRawPhase; ++f) {
+      MeasurementChannel* c = next(f);
+      c->antenna_status = {kAntennaStatusMask, kAntennaTracking, 0x08, kAntennaTracking};
+      c->lock_time_s = {65535, 0, 1, 65534};
+      c->antenna_slips = {255, 0, 1, 254};
+      add();
+      next(f)->antenna_status[3] = 0;  // a value from an antenna that does not track
+      add();
+    }
+    char name[64];
+    std::snprintf(name, sizeof name, "measurement_boundaries_%02d.bin", part);
+    ok = ok && save(dir, name, v);
+  }
   if (!ok) {
     std::fprintf(stderr, "gpsatt-fuzz-corpus: cannot write in %s\n", dir.c_str());
     return 1;

@@ -12,6 +12,7 @@ gpsatt_add_test(hal SOURCES
   test_flight_links.cpp
   test_codec_refusals.cpp
   test_parse_refusals.cpp
+  test_measurement_v2.cpp
   LIBS gpsatt_hal_samples gpsatt_hal_tm gpsatt_hal)
 
 gpsatt_add_test(hal_host SOURCES test_host_link.cpp LIBS gpsatt_hal_host HOST_ONLY)

@@ -32,6 +32,47 @@ void make_measurement(std::uint8_t n, double second, Packet* out) {
   out->body.measurement = m;
 }
 
+void make_measurement_v2(std::uint8_t format, std::uint8_t n, double second, Packet* out) {
+  out->apid = Apid::Measurement;
+  out->sequence_count = 23;
+  Measurement m{};
+  m.time = time_at(second);
+  m.format = format;
+  m.n_channels = n;
+  for (std::size_t i = 0; i < n && i < kMaxChannels; ++i) {
+    MeasurementChannel& c = m.channels[i];
+    const double di = static_cast<double>(i);
+    c.prn = static_cast<std::uint8_t>(3 + 2 * i);
+    c.flags = (format == kFormatSingleDifferences && i % 2 == 0) ? kChannelAmbiguityResolved : 0;
+    for (std::size_t a = 0; a < kAntennas; ++a) {
+      const double da = static_cast<double>(a);
+      const bool off = i == 1 && a == 2;
+      std::uint8_t st = off ? 0 : kAntennaTracking;
+      if (i == 2 && a == 0) {
+        st = static_cast<std::uint8_t>(st | kAntennaLostLock);
+      }
+      if (i == 3 && a == 3) {
+        st = static_cast<std::uint8_t>(st | kAntennaHalfCycle);
+      }
+      c.antenna_status[a] = st;
+      c.antenna_slips[a] = static_cast<std::uint8_t>(250 + i + a);  // wraps past 255
+      c.lock_time_s[a] = i == 0 ? 65535 : static_cast<std::uint16_t>(100 * i + 7 * a);
+      c.cn0_dbhz[a] = off ? 0.0 : 40.0 + da / 3.0 + di * 0.1;
+      if (format == kFormatRawPhase) {
+        c.phase_cycles[a] = off ? 0.0 : (da + 1.0) * -1.0e6 + di / 7.0 - 1.0 / 3.0;
+        c.pseudorange_m[a] = 2.0e7 + 1.0e5 * di + da * 0.37;
+      }
+    }
+    if (format == kFormatSingleDifferences) {
+      for (std::size_t b = 0; b < kBaselines; ++b) {
+        const bool off = i == 1 && b == 1;  // antenna 2 does not track
+        c.sd_cycles[b] = off ? 0.0 : (static_cast<double>(b) - 1.0) * 2.5 + di / 7.0 - 1.0 / 3.0;
+      }
+    }
+  }
+  out->body.measurement = m;
+}
+
 void make_sample(std::size_t index, double second, Packet* out) {
   const GpsTime t = time_at(second + static_cast<double>(index) / 10.0);
   out->sequence_count = static_cast<std::uint16_t>(100 + index);

@@ -19,6 +19,12 @@ void make_sample(std::size_t index, double second, Packet* out);
 // A MEASUREMENT with n channels (PRN 3, 5, 7, ...) at the given second.
 void make_measurement(std::uint8_t n, double second, Packet* out);
 
+// A MEASUREMENT of format 1 or 2 (ICD section 3.1) with n channels (PRN 3,
+// 5, 7, ...): every antenna tracking but antenna 2 of channel 1 (its values
+// 0), antenna 0 of channel 2 with its lost-lock bit, antenna 3 of channel 3
+// with the half-cycle bit, a lock time saturated at 65535 on channel 0.
+void make_measurement_v2(std::uint8_t format, std::uint8_t n, double second, Packet* out);
+
 GpsTime time_at(double second);
 
 // A small deterministic generator (xorshift) for splits and garbage.

@@ -52,7 +52,7 @@ TEST(Codec, MeasurementFieldsComeBackBitForBit) {
   test::make_measurement(12, 5.0, &g_in);
   const EncodeResult e = encode(g_in.body.measurement, 3, g_buf, sizeof(g_buf));
   CHECK_TRUE(e.ok());
-  UNSIGNED_LONGS_EQUAL(kMaxPacketBytes, e.size);
+  UNSIGNED_LONGS_EQUAL(740, e.size);  // format 0; format 2 is the longest (test_measurement_v2)
   CHECK(parse_packet(g_buf, e.size, &g_out, kGroundChecks) == DecodeStatus::Accepted);
   const Measurement& a = g_in.body.measurement;
   const Measurement& b = g_out.body.measurement;
@@ -144,7 +144,7 @@ TEST(Codec, EncoderRefusesCountsBeyondCapacityAndATimeBeyondTheWeek) {
 
 TEST(Codec, ApidTablesAgreeWithTheIcd) {
   UNSIGNED_LONGS_EQUAL(20, apid_min_bytes(Apid::Measurement));
-  UNSIGNED_LONGS_EQUAL(740, apid_max_bytes(Apid::Measurement));
+  UNSIGNED_LONGS_EQUAL(1412, apid_max_bytes(Apid::Measurement));  // format 2, 12 channels
   UNSIGNED_LONGS_EQUAL(67, apid_min_bytes(Apid::Navigation));
   UNSIGNED_LONGS_EQUAL(151, apid_min_bytes(Apid::Ephemeris));
   UNSIGNED_LONGS_EQUAL(50, apid_min_bytes(Apid::AttitudeReference));

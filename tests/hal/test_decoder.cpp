@@ -514,10 +514,10 @@ TEST(Decoder, RejectsUndefinedChannelFlags) {
   expect_struct_rejected(g_pkt, DecodeStatus::ValueOutOfRange);
 }
 
-TEST(Decoder, RejectsANonZeroReservedByte) {
+TEST(Decoder, RejectsAnUnknownMeasurementFormat) {
   test::make_measurement(3, 1.0, &g_pkt);
   const std::size_t n = encode_packet(g_pkt, g_one);
-  g_one[17] = 1;
+  g_one[17] = 3;  // user byte 1, version 1's reserved byte, is the format (0..2)
   recrc(g_one, n);
   expect_rejected(g_one, n, DecodeStatus::ValueOutOfRange);
 }
