@@ -172,17 +172,7 @@ static_assert(event_table_is_well_formed(),
 constexpr std::size_t kMaxEventId = kEventCount;
 
 constexpr const char* severity_name(Severity s) {
-  switch (s) {
-    case Severity::Info:
-      return "info";
-    case Severity::Warning:
-      return "warning";
-    case Severity::Error:
-      return "error";
-    case Severity::Fatal:
-      return "fatal";
-  }
-  return "unknown";
+  return hal::enum_name(kSeverityNames, s);
 }
 
 // The event's fixed text ("unknown" for an id not in the table).

@@ -6,33 +6,7 @@
 namespace gpsatt::hal {
 
 const char* decode_status_name(DecodeStatus s) {
-  switch (s) {
-    case DecodeStatus::NeedMore:
-      return "need-more";
-    case DecodeStatus::Accepted:
-      return "accepted";
-    case DecodeStatus::BadHeader:
-      return "bad-header";
-    case DecodeStatus::UnknownApid:
-      return "unknown-apid";
-    case DecodeStatus::BadLength:
-      return "bad-length";
-    case DecodeStatus::CrcMismatch:
-      return "crc-mismatch";
-    case DecodeStatus::PrnOutOfRange:
-      return "prn-out-of-range";
-    case DecodeStatus::DuplicatePrn:
-      return "duplicate-prn";
-    case DecodeStatus::TooManyChannels:
-      return "too-many-channels";
-    case DecodeStatus::NotFinite:
-      return "not-finite";
-    case DecodeStatus::ValueOutOfRange:
-      return "value-out-of-range";
-    case DecodeStatus::TimeNotIncreasing:
-      return "time-not-increasing";
-  }
-  return "unknown";
+  return hal::enum_name(kDecodeStatusNames, s);
 }
 
 ApidMask apid_bit(Apid a) {

@@ -10,6 +10,8 @@
 //     library and image never contain the telemetry checks.
 #pragma once
 
+#include "hal/enum_names.hpp"
+
 #include <cstddef>
 #include <cstdint>
 
@@ -32,6 +34,12 @@ enum class [[nodiscard]] DecodeStatus : std::uint8_t{
     ValueOutOfRange,  // an absurd value (ICD section 5 limits), non-zero reserved bits
     TimeNotIncreasing,  // time tag backwards (or repeated where the APID forbids it)
 };
+inline constexpr const char* kDecodeStatusNames[] = {
+    "need-more",         "accepted",     "bad-header",         "unknown-apid",
+    "bad-length",        "crc-mismatch", "prn-out-of-range",   "duplicate-prn",
+    "too-many-channels", "not-finite",   "value-out-of-range", "time-not-increasing"};
+static_assert(hal::names_cover<DecodeStatus::TimeNotIncreasing>(kDecodeStatusNames),
+              "kDecodeStatusNames: one name a value, in value order");
 
 constexpr std::size_t kRejectReasons = 10;  // BadHeader .. TimeNotIncreasing
 // Dense index 0..kRejectReasons-1 of a rejection status.

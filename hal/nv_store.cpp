@@ -21,25 +21,7 @@ constexpr bool newer(std::uint32_t a, std::uint32_t b) {
 }  // namespace
 
 const char* nv_status_name(NvStatus s) {
-  switch (s) {
-    case NvStatus::Ok:
-      return "ok";
-    case NvStatus::Empty:
-      return "empty";
-    case NvStatus::Corrupt:
-      return "corrupt";
-    case NvStatus::Foreign:
-      return "foreign";
-    case NvStatus::TooLarge:
-      return "too-large";
-    case NvStatus::DeviceError:
-      return "device-error";
-    case NvStatus::NotConfigured:
-      return "not-configured";
-    case NvStatus::BadRecord:
-      return "bad-record";
-  }
-  return "unknown";
+  return hal::enum_name(kNvStatusNames, s);
 }
 
 NvStatus MemoryNvDevice::read(std::size_t offset, std::uint8_t* buf, std::size_t n) {

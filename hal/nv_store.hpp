@@ -20,6 +20,8 @@
 // Flight code: no heap, bounded loops (payload passes in kScratch chunks).
 #pragma once
 
+#include "hal/enum_names.hpp"
+
 #include <cstddef>
 #include <cstdint>
 
@@ -35,6 +37,11 @@ enum class [[nodiscard]] NvStatus : std::uint8_t{
     NotConfigured,  // no device, or the layout does not fit it
     BadRecord,      // record index out of range / no commit in progress / a commit open
 };
+inline constexpr const char* kNvStatusNames[] = {
+    "ok",        "empty",        "corrupt",        "foreign",
+    "too-large", "device-error", "not-configured", "bad-record"};
+static_assert(hal::names_cover<NvStatus::BadRecord>(kNvStatusNames),
+              "kNvStatusNames: one name a value, in value order");
 
 const char* nv_status_name(NvStatus s);
 

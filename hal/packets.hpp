@@ -6,6 +6,8 @@
 // fsw/ here: hal is below fsw.
 #pragma once
 
+#include "hal/enum_names.hpp"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -222,6 +224,9 @@ struct TmCalibration {
 };
 
 enum class Severity : std::uint8_t { Info = 0, Warning = 1, Error = 2, Fatal = 3 };
+inline constexpr const char* kSeverityNames[] = {"info", "warning", "error", "fatal"};
+static_assert(hal::names_cover<Severity::Fatal>(kSeverityNames),
+              "kSeverityNames: one name a value, in value order");
 
 struct TmEvent {
   GpsTime time;

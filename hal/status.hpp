@@ -2,6 +2,8 @@
 // Status; the flight code maps these where it needs to.
 #pragma once
 
+#include "hal/enum_names.hpp"
+
 #include <cstdint>
 
 namespace gpsatt::hal {
@@ -17,27 +19,14 @@ enum class [[nodiscard]] HalStatus : std::uint8_t{
     Overflow,         // a ring buffer was full: bytes were dropped (counted)
     NotReady,         // no time yet (clock), link not open
 };
+inline constexpr const char* kHalStatusNames[] = {
+    "ok",       "buffer-too-small", "invalid-argument", "would-block", "end-of-stream",
+    "io-error", "overflow",         "not-ready"};
+static_assert(hal::names_cover<HalStatus::NotReady>(kHalStatusNames),
+              "kHalStatusNames: one name a value, in value order");
 
 constexpr const char* hal_status_name(HalStatus s) {
-  switch (s) {
-    case HalStatus::Ok:
-      return "ok";
-    case HalStatus::BufferTooSmall:
-      return "buffer-too-small";
-    case HalStatus::InvalidArgument:
-      return "invalid-argument";
-    case HalStatus::WouldBlock:
-      return "would-block";
-    case HalStatus::EndOfStream:
-      return "end-of-stream";
-    case HalStatus::IoError:
-      return "io-error";
-    case HalStatus::Overflow:
-      return "overflow";
-    case HalStatus::NotReady:
-      return "not-ready";
-  }
-  return "unknown";
+  return hal::enum_name(kHalStatusNames, s);
 }
 
 }  // namespace gpsatt::hal

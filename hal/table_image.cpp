@@ -17,27 +17,7 @@ bool finite_bits(std::uint64_t bits) {
 }  // namespace
 
 const char* table_status_name(TableStatus s) {
-  switch (s) {
-    case TableStatus::Ok:
-      return "ok";
-    case TableStatus::BadLength:
-      return "bad-length";
-    case TableStatus::BadMagic:
-      return "bad-magic";
-    case TableStatus::BadVersion:
-      return "bad-version";
-    case TableStatus::BadCrc:
-      return "bad-crc";
-    case TableStatus::BadHidden:
-      return "bad-hidden-count";
-    case TableStatus::BadCount:
-      return "bad-parameter-count";
-    case TableStatus::BadField:
-      return "bad-field";
-    case TableStatus::NotFinite:
-      return "not-finite";
-  }
-  return "unknown";
+  return hal::enum_name(kTableStatusNames, s);
 }
 
 std::size_t encode_table(const TableImage& t, std::uint8_t* out, std::size_t cap) {
@@ -91,11 +71,11 @@ TableStatus parse_table(const std::uint8_t* in, std::size_t n, TableImage* out) 
   (void)r.u32();  // LM and outer iterations
   const std::uint32_t reserved1 = r.u32();
   if (hidden < kMinHiddenUnits || hidden > kMaxHiddenUnits) {
-    return TableStatus::BadHidden;
+    return TableStatus::BadHiddenCount;
   }
   const std::size_t p = 5U * hidden + 2U;
   if (count != p || n != kTableHeaderBytes + 8U * p + 4U) {
-    return TableStatus::BadCount;
+    return TableStatus::BadParameterCount;
   }
   if (reserved0 != 0U || reserved1 != 0U ||
       source > static_cast<std::uint8_t>(TableSource::Ground) || !finite_bits(loss_bits) ||

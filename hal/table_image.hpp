@@ -16,6 +16,8 @@
 // The image is exactly 44 + 8 P bytes (at most 3260).
 #pragma once
 
+#include "hal/enum_names.hpp"
+
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -52,15 +54,21 @@ struct TableImage {
 // Why an image was refused, in the order the checks run.
 enum class [[nodiscard]] TableStatus : std::uint8_t{
     Ok = 0,
-    BadLength,   // shorter than the header and CRC, or longer than the largest image
-    BadMagic,    // not a table image
-    BadVersion,  // another format version
-    BadCrc,      // the CRC-32 does not match
-    BadHidden,   // hidden units outside 1..80
-    BadCount,    // parameter count not 5 H + 2, or the length not 44 + 8 P
-    BadField,    // a reserved field not zero, an unknown source, a loss negative or not finite
-    NotFinite,   // a parameter not finite or beyond 1e6
+    BadLength,          // shorter than the header and CRC, or longer than the largest image
+    BadMagic,           // not a table image
+    BadVersion,         // another format version
+    BadCrc,             // the CRC-32 does not match
+    BadHiddenCount,     // hidden units outside 1..80
+    BadParameterCount,  // parameter count not 5 H + 2, or the length not 44 + 8 P
+    BadField,   // a reserved field not zero, an unknown source, a loss negative or not finite
+    NotFinite,  // a parameter not finite or beyond 1e6
 };
+inline constexpr const char* kTableStatusNames[] = {
+    "ok",        "bad-length",       "bad-magic",           "bad-version",
+    "bad-crc",   "bad-hidden-count", "bad-parameter-count", "bad-field",
+    "not-finite"};
+static_assert(hal::names_cover<TableStatus::NotFinite>(kTableStatusNames),
+              "kTableStatusNames: one name a value, in value order");
 
 const char* table_status_name(TableStatus s);
 

@@ -40,23 +40,7 @@ Status validate_calibrator_params(const CalibratorParams& p) {
 }
 
 const char* candidate_rejection_name(CandidateRejection r) {
-  switch (r) {
-    case CandidateRejection::None:
-      return "none";
-    case CandidateRejection::NoSamples:
-      return "no-samples";
-    case CandidateRejection::SolverFailed:
-      return "solver-failed";
-    case CandidateRejection::NotFinite:
-      return "not-finite";
-    case CandidateRejection::NoImprovement:
-      return "no-improvement";
-    case CandidateRejection::SourceChanged:
-      return "source-changed";
-    case CandidateRejection::Aborted:
-      return "aborted";
-  }
-  return "unknown";
+  return hal::enum_name(kCandidateRejectionNames, r);
 }
 
 // ---- WindowFit --------------------------------------------------------------

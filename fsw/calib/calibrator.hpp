@@ -16,6 +16,7 @@
 // reports an end, correct() at any time. See fsw/calib/README.md.
 #pragma once
 
+#include "hal/enum_names.hpp"
 #include "fsw/calib/levenberg_marquardt.hpp"
 #include "fsw/calib/mlp.hpp"
 #include "fsw/core/capacities.hpp"
@@ -87,6 +88,11 @@ enum class CandidateRejection : std::uint8_t {
   SourceChanged,  // the window changed under the training
   Aborted,        // abort_training()
 };
+inline constexpr const char* kCandidateRejectionNames[] = {
+    "none",           "no-samples",     "solver-failed", "not-finite",
+    "no-improvement", "source-changed", "aborted"};
+static_assert(hal::names_cover<CandidateRejection::Aborted>(kCandidateRejectionNames),
+              "kCandidateRejectionNames: one name a value, in value order");
 
 const char* candidate_rejection_name(CandidateRejection r);
 

@@ -2,6 +2,8 @@
 // (levenberg_marquardt.hpp; the calibrator and telemetry report them).
 #pragma once
 
+#include "hal/enum_names.hpp"
+
 #include <cstdint>
 
 namespace gpsatt::calib {
@@ -16,27 +18,14 @@ enum class LmState : std::uint8_t {
   ValidationStop,  // validation mse rose max_validation_fails times in a row
   NotFinite,       // the model gave a non-finite value at the accepted parameters
 };
+inline constexpr const char* kLmStateNames[] = {
+    "idle",        "running",         "loss-goal",       "gradient-min",
+    "damping-max", "iteration-limit", "validation-stop", "not-finite"};
+static_assert(hal::names_cover<LmState::NotFinite>(kLmStateNames),
+              "kLmStateNames: one name a value, in value order");
 
 constexpr const char* lm_state_name(LmState s) {
-  switch (s) {
-    case LmState::Idle:
-      return "idle";
-    case LmState::Running:
-      return "running";
-    case LmState::LossGoal:
-      return "loss-goal";
-    case LmState::GradientMin:
-      return "gradient-min";
-    case LmState::DampingMax:
-      return "damping-max";
-    case LmState::IterationLimit:
-      return "iteration-limit";
-    case LmState::ValidationStop:
-      return "validation-stop";
-    case LmState::NotFinite:
-      return "not-finite";
-  }
-  return "unknown";
+  return hal::enum_name(kLmStateNames, s);
 }
 
 }  // namespace gpsatt::calib

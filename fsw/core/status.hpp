@@ -5,6 +5,8 @@
 // is cast to void with a comment saying why.
 #pragma once
 
+#include "hal/enum_names.hpp"
+
 #include <cstdint>
 
 namespace gpsatt {
@@ -22,34 +24,15 @@ enum class [[nodiscard]] Status : std::uint8_t{
     Stale,            // data too old to use
     Rejected,         // an input checked and refused (see the unit's counters)
 };
+inline constexpr const char* kStatusNames[] = {
+    "ok",       "invalid-argument", "out-of-range", "full",  "empty",   "not-finite",
+    "singular", "not-converged",    "not-ready",    "stale", "rejected"};
+static_assert(hal::names_cover<Status::Rejected>(kStatusNames),
+              "kStatusNames: one name a value, in value order");
 
 // A short fixed name for telemetry and logs.
 constexpr const char* status_name(Status s) {
-  switch (s) {
-    case Status::Ok:
-      return "ok";
-    case Status::InvalidArgument:
-      return "invalid-argument";
-    case Status::OutOfRange:
-      return "out-of-range";
-    case Status::Full:
-      return "full";
-    case Status::Empty:
-      return "empty";
-    case Status::NotFinite:
-      return "not-finite";
-    case Status::Singular:
-      return "singular";
-    case Status::NotConverged:
-      return "not-converged";
-    case Status::NotReady:
-      return "not-ready";
-    case Status::Stale:
-      return "stale";
-    case Status::Rejected:
-      return "rejected";
-  }
-  return "unknown";
+  return hal::enum_name(kStatusNames, s);
 }
 
 constexpr bool ok(Status s) {

@@ -45,15 +45,7 @@ void ModeMachine::restart() {
 }
 
 const char* mode_name(Mode m) {
-  switch (m) {
-    case Mode::Collect:
-      return "collect";
-    case Mode::Train:
-      return "train";
-    case Mode::Correct:
-      return "correct";
-  }
-  return "unknown";
+  return hal::enum_name(kModeNames, m);
 }
 
 }  // namespace gpsatt::modes

@@ -11,6 +11,7 @@
 // Commands that make no sense in the current state are refused and counted.
 #pragma once
 
+#include "hal/enum_names.hpp"
 #include "fsw/core/status.hpp"
 
 #include <cstdint>
@@ -18,6 +19,9 @@
 namespace gpsatt::modes {
 
 enum class Mode : std::uint8_t { Collect = 0, Train = 1, Correct = 2 };
+inline constexpr const char* kModeNames[] = {"collect", "train", "correct"};
+static_assert(hal::names_cover<Mode::Correct>(kModeNames),
+              "kModeNames: one name a value, in value order");
 
 enum class Training : std::uint8_t { Succeeded, Failed };
 

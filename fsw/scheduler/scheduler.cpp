@@ -184,25 +184,7 @@ const StageStats& Scheduler::stats(std::size_t i) const {
 }
 
 const char* epoch_class_name(EpochClass c) {
-  switch (c) {
-    case EpochClass::First:
-      return "first";
-    case EpochClass::Nominal:
-      return "nominal";
-    case EpochClass::Late:
-      return "late";
-    case EpochClass::Gap:
-      return "gap";
-    case EpochClass::Duplicate:
-      return "duplicate";
-    case EpochClass::Backwards:
-      return "backwards";
-    case EpochClass::Early:
-      return "early";
-    case EpochClass::Invalid:
-      return "invalid";
-  }
-  return "unknown";
+  return hal::enum_name(kEpochClassNames, c);
 }
 
 }  // namespace gpsatt::scheduler

@@ -7,6 +7,7 @@
 // fixed at initialisation.
 #pragma once
 
+#include "hal/enum_names.hpp"
 #include "fsw/core/capacities.hpp"
 #include "fsw/core/status.hpp"
 
@@ -47,6 +48,10 @@ enum class EpochClass : std::uint8_t {
   Early,      // tolerance < dt < period - tolerance: refused (not a frame boundary)
   Invalid,    // the tag is not finite: refused
 };
+inline constexpr const char* kEpochClassNames[] = {"first",     "nominal",   "late",  "gap",
+                                                   "duplicate", "backwards", "early", "invalid"};
+static_assert(hal::names_cover<EpochClass::Invalid>(kEpochClassNames),
+              "kEpochClassNames: one name a value, in value order");
 
 struct SchedulerParams {
   double period_s = cap::kFramePeriodS;  // s, the major frame

@@ -173,14 +173,20 @@ struct PowellSingular {
   }
 };
 
-// y = (a + b) x: a and b enter only as their sum, J^T J is singular everywhere.
-struct SumOnly {
+// y = (a + b) x: a and b enter only as their sum, J^T J is singular
+// everywhere. kScaleExp10 scales x by 10^kScaleExp10.
+template <int kScaleExp10>
+struct SumOnlyScaled {
   static constexpr std::size_t kResiduals = 1;
   static constexpr std::size_t kMaxSamples = 8;
   std::size_t parameter_count() const { return 2; }
   std::size_t sample_count() const { return 8; }
   bool is_validation(std::size_t) const { return false; }
-  static double x(std::size_t i) { return 0.5 * static_cast<double>(i) - 1.0; }
+  static double x(std::size_t i) {
+    double scale = 1.0;
+    for (int k = 0; k < kScaleExp10; ++k) scale *= 10.0;
+    return scale * (0.5 * static_cast<double>(i) - 1.0);
+  }
   Status residuals(std::size_t i, const double* p, double* r) const {
     r[0] = (p[0] + p[1]) * x(i) - 3.0 * x(i);
     return Status::Ok;
@@ -193,29 +199,12 @@ struct SumOnly {
     return Status::Ok;
   }
 };
+using SumOnly = SumOnlyScaled<0>;
 
 // SumOnly with x of order 1e8: J^T J is about 1.5e17 [[1, 1], [1, 1]], and
 // a damping below its diagonal's rounding step (32) leaves a zero or
 // negative second pivot, so the first factorisations fail.
-struct LargeSumOnly {
-  static constexpr std::size_t kResiduals = 1;
-  static constexpr std::size_t kMaxSamples = 8;
-  std::size_t parameter_count() const { return 2; }
-  std::size_t sample_count() const { return 8; }
-  bool is_validation(std::size_t) const { return false; }
-  static double x(std::size_t i) { return 1e8 * (0.5 * static_cast<double>(i) - 1.0); }
-  Status residuals(std::size_t i, const double* p, double* r) const {
-    r[0] = (p[0] + p[1]) * x(i) - 3.0 * x(i);
-    return Status::Ok;
-  }
-  Status residuals_and_jacobian(std::size_t i, const double* p, double* r, double* rows,
-                                std::size_t) const {
-    (void)residuals(i, p, r);  // always Ok
-    rows[0] = x(i);
-    rows[1] = x(i);
-    return Status::Ok;
-  }
-};
+using LargeSumOnly = SumOnlyScaled<8>;
 
 // y = a + b x, linear: the gain ratio of every step is 1.
 struct Line {

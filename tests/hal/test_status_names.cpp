@@ -44,8 +44,8 @@ TEST(HalStatusNames, EveryTableStatusHasItsName) {
   STRCMP_EQUAL("bad-magic", gpsatt::hal::table_status_name(TableStatus::BadMagic));
   STRCMP_EQUAL("bad-version", gpsatt::hal::table_status_name(TableStatus::BadVersion));
   STRCMP_EQUAL("bad-crc", gpsatt::hal::table_status_name(TableStatus::BadCrc));
-  STRCMP_EQUAL("bad-hidden-count", gpsatt::hal::table_status_name(TableStatus::BadHidden));
-  STRCMP_EQUAL("bad-parameter-count", gpsatt::hal::table_status_name(TableStatus::BadCount));
+  STRCMP_EQUAL("bad-hidden-count", gpsatt::hal::table_status_name(TableStatus::BadHiddenCount));
+  STRCMP_EQUAL("bad-parameter-count", gpsatt::hal::table_status_name(TableStatus::BadParameterCount));
   STRCMP_EQUAL("bad-field", gpsatt::hal::table_status_name(TableStatus::BadField));
   STRCMP_EQUAL("not-finite", gpsatt::hal::table_status_name(TableStatus::NotFinite));
   STRCMP_EQUAL("unknown", gpsatt::hal::table_status_name(static_cast<TableStatus>(200)));

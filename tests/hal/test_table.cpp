@@ -87,8 +87,8 @@ TEST(TableImage, EachBadFieldHasItsReasonEvenWithASoundCrc) {
   };
   const Case cases[] = {
       {0, 0x00, TableStatus::BadMagic},  {5, 2, TableStatus::BadVersion},
-      {6, 0, TableStatus::BadHidden},    {6, 81, TableStatus::BadHidden},
-      {6, 41, TableStatus::BadCount},    {9, 0, TableStatus::BadCount},
+      {6, 0, TableStatus::BadHiddenCount},    {6, 81, TableStatus::BadHiddenCount},
+      {6, 41, TableStatus::BadParameterCount},    {9, 0, TableStatus::BadParameterCount},
       {7, 3, TableStatus::BadField},     {11, 1, TableStatus::BadField},
       {39, 1, TableStatus::BadField},    {16, 0xBF, TableStatus::BadField},  // loss < 0
       {24, 0x7F, TableStatus::BadField},  // validation loss: exponent all ones

@@ -14,6 +14,9 @@
 #  ground_only            the flight libraries define none of the ground-only
 #                         telemetry checks (gpsatt_hal_tm)
 #  ground_only_selftest   the check finds them in gpsatt_hal_tm
+#  enum_names             every enumeration's name table (hal/enum_names.hpp)
+#                         names its enumerators, in order, in kebab case
+#  enum_names_selftest    the check flags every table of enum_names_bad/
 if(EXISTS /usr/bin/python3)
   set(GPSATT_PYTHON /usr/bin/python3)
 else()
@@ -64,8 +67,16 @@ add_test(NAME ground_only_selftest
   COMMAND ${GPSATT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_ground_only.py --expect-violations
           ${CMAKE_NM} $<TARGET_FILE:gpsatt_hal_tm>)
 
+add_test(NAME enum_names
+  COMMAND ${GPSATT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_enum_names.py
+          ${PROJECT_SOURCE_DIR}/fsw ${PROJECT_SOURCE_DIR}/hal)
+add_test(NAME enum_names_selftest
+  COMMAND ${GPSATT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_enum_names.py --expect-violations
+          ${CMAKE_CURRENT_SOURCE_DIR}/enum_names_bad)
+
 set_tests_properties(symbol_audit stack_report symbol_audit_selftest stack_report_selftest
-  file_sizes file_sizes_selftest ground_only ground_only_selftest PROPERTIES LABELS "rules")
+  file_sizes file_sizes_selftest ground_only ground_only_selftest enum_names enum_names_selftest
+  PROPERTIES LABELS "rules")
 
 # Target-specific checks (the cortex-m7 footprint) come from the toolchain's
 # own module when it defines one.

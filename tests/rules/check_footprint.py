@@ -19,6 +19,8 @@ import subprocess
 import sys
 import tomllib
 
+from selftest import expect_violations
+
 
 def measure(size_tool, image):
     out = subprocess.run([size_tool, "-B", "-d", image], check=True,
@@ -81,11 +83,9 @@ def main():
     args = ap.parse_args()
     rc = check(args)
     if args.expect_violations:
-        if rc == 1:
-            print("the footprint check caught the image over the given budget, as it must")
-            return 0
-        print("the footprint check did NOT fail over the given budget")
-        return 1
+        return expect_violations(rc,
+                                 "the footprint check caught the image over the given budget, as it must",
+                                 "the footprint check did NOT fail over the given budget")
     return rc
 
 

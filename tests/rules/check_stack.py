@@ -13,15 +13,14 @@ import os
 import sys
 import tomllib
 
+from selftest import expect_violations
+
 
 def main(argv):
     if len(argv) > 1 and argv[1] == "--expect-violations":
-        rc = check(argv[:1] + argv[2:])
-        if rc == 1:
-            print("the stack check caught the deliberately bad object, as it must")
-            return 0
-        print("the stack check did NOT catch the deliberately bad object")
-        return 1
+        return expect_violations(check(argv[:1] + argv[2:]),
+                                 "the stack check caught the deliberately bad object, as it must",
+                                 "the stack check did NOT catch the deliberately bad object")
     return check(argv)
 
 

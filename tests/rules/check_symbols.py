@@ -14,6 +14,8 @@ import re
 import subprocess
 import sys
 
+from selftest import expect_violations
+
 # Undefined references that mean the code can allocate, throw or register
 # destructors at run time.
 FORBIDDEN_UNDEFINED = [
@@ -44,21 +46,15 @@ def main(argv):
     if len(argv) > 1 and argv[1] == "--image":
         return audit_image(argv[:1] + argv[2:])
     if len(argv) > 1 and argv[1] == "--image-expect-violations":
-        rc = audit_image(argv[:1] + argv[2:])
-        if rc == 1:
-            print("the image audit caught the heap of a test image, as it must")
-            return 0
-        print("the image audit did NOT catch the heap of a test image")
-        return 1
+        return expect_violations(audit_image(argv[:1] + argv[2:]),
+                                 "the image audit caught the heap of a test image, as it must",
+                                 "the image audit did NOT catch the heap of a test image")
     expect = len(argv) > 1 and argv[1] == "--expect-violations"
     if expect:
         argv = argv[:1] + argv[2:]
-        rc = audit(argv)
-        if rc == 1:
-            print("the audit caught the deliberately bad object, as it must")
-            return 0
-        print("the audit did NOT catch the deliberately bad object")
-        return 1
+        return expect_violations(audit(argv),
+                                 "the audit caught the deliberately bad object, as it must",
+                                 "the audit did NOT catch the deliberately bad object")
     return audit(argv)
 
 
