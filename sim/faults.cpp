@@ -24,6 +24,16 @@ std::size_t u(int i) {
   return static_cast<std::size_t>(i);
 }
 
+// An offset of baseline k's single difference (1..3): in format 2 the
+// phase of slave k carries it (sd_k = phi_k - phi_0).
+void offsetBaseline(hal::MeasurementChannel* ch, bool raw, int baseline, double size) {
+  if (raw) {
+    ch->phase_cycles[u(baseline)] += size;
+  } else {
+    ch->sd_cycles[u(baseline - 1)] += size;
+  }
+}
+
 }  // namespace
 
 hal::GpsTime shiftPacketTime(const hal::GpsTime& t, double dt) {
@@ -225,6 +235,7 @@ void FaultInjector::measurement(hal::Measurement* m) {
     }
   }
 
+  const bool raw = m->format == hal::kFormatRawPhase;
   for (std::size_t c = 0; c < kept; ++c) {
     hal::MeasurementChannel& ch = m->channels[c];
     const int prn = ch.prn;
@@ -246,9 +257,14 @@ void FaultInjector::measurement(hal::Measurement* m) {
           if (f.counter) {
             slips_[u(prn)][u(f.antenna)] =
                 static_cast<std::uint8_t>(slips_[u(prn)][u(f.antenna)] + 1U);
+            // Version 2: the receiver also flags the antenna's loss of lock.
+            ch.antenna_status[u(f.antenna)] |= hal::kAntennaLostLock;
             row(f, "slip_counter", "measurement", prn, f.antenna, 0, slips_[u(prn)][u(f.antenna)],
                 false);
           }
+        }
+        if (state_[i].slipped && raw) {
+          ch.phase_cycles[u(f.antenna)] += f.size;  // format 2: the antenna's own phase
         }
         if (state_[i].slipped) {
           // sd_k = phi_k - phi_0: a step on the master moves every baseline.
@@ -261,19 +277,21 @@ void FaultInjector::measurement(hal::Measurement* m) {
               d = f.size;
             }
             if (d != 0.0) {
-              ch.sd_cycles[b] += d;
+              if (!raw) {
+                ch.sd_cycles[b] += d;
+              }
               row(f, "sd_offset", "measurement", prn, f.antenna, ant_b, d, true);
             }
           }
         }
       } else if (f.kind == FaultKind::WrongInteger) {
-        ch.sd_cycles[u(f.baseline - 1)] += f.size;
+        offsetBaseline(&ch, raw, f.baseline, f.size);
         row(f, "sd_offset", "measurement", prn, -1, f.baseline, f.size, true);
       }
     }
     for (const auto& f : faults_) {
       if (f.kind == FaultKind::LineBiasStep && f.active(t_)) {
-        ch.sd_cycles[u(f.baseline - 1)] += f.size;
+        offsetBaseline(&ch, raw, f.baseline, f.size);
         row(f, "sd_offset", "measurement", prn, -1, f.baseline, f.size, true);
       }
     }
@@ -285,8 +303,11 @@ void FaultInjector::measurement(hal::Measurement* m) {
         }
       }
     }
-    // What the receiver reports for the antennas (version 1: one flag for
-    // all four; a failed antenna makes the channel untracked).
+    // What the receiver reports for the antennas. Version 1 (format 0): one
+    // flag for all four, so a failed antenna makes the channel untracked, and
+    // one slip count, the sum of the antennas'. Version 2 (formats 1, 2): the
+    // failed antenna's status is 0 (its values 0, its lock time restarts when
+    // it tracks again) and each antenna reports its own slip count.
     bool all_tracked = true;
     for (std::size_t a = 0; a < hal::kAntennas; ++a) {
       if (failed[a] != nullptr) {
@@ -297,19 +318,35 @@ void FaultInjector::measurement(hal::Measurement* m) {
         } else {
           ch.sd_cycles[a - 1] = 0.0;
         }
+        ch.antenna_status[a] = 0;
+        ch.lock_time_s[a] = 0;
+        ch.phase_cycles[a] = 0.0;
+        ch.pseudorange_m[a] = 0.0;
         row(*failed[a], "antenna_off", "measurement", prn, static_cast<int>(a), 0, 0.0, false);
       } else {
+        if (!tracked_[u(prn)][a]) {
+          since_[u(prn)][a] = t_;  // (re)acquired by this antenna
+        }
         tracked_[u(prn)][a] = true;
+        const double lock = std::floor(t_ - since_[u(prn)][a] + 1e-9);
+        const auto own = static_cast<std::uint16_t>(std::min(lock, 65535.0));
+        ch.lock_time_s[a] = std::min(ch.lock_time_s[a], own);
       }
     }
-    if (!all_tracked) {
-      ch.flags = 0;
+    if (m->format == hal::kFormatV1) {
+      if (!all_tracked) {
+        ch.flags = 0;
+      }
+      unsigned total = 0;
+      for (std::size_t a = 0; a < hal::kAntennas; ++a) {
+        total += slips_[u(prn)][a];
+      }
+      ch.cycle_slips = static_cast<std::uint8_t>(ch.cycle_slips + total);
+    } else {
+      for (std::size_t a = 0; a < hal::kAntennas; ++a) {
+        ch.antenna_slips[a] = static_cast<std::uint8_t>(ch.antenna_slips[a] + slips_[u(prn)][a]);
+      }
     }
-    unsigned total = 0;
-    for (std::size_t a = 0; a < hal::kAntennas; ++a) {
-      total += slips_[u(prn)][a];
-    }
-    ch.cycle_slips = static_cast<std::uint8_t>(ch.cycle_slips + total);
   }
 }
 

@@ -76,6 +76,7 @@ class FaultInjector {
   // antenna began tracking the PRN, and whether it tracked it last epoch.
   std::array<std::array<std::uint8_t, hal::kAntennas>, 33> slips_{};
   std::array<std::array<bool, hal::kAntennas>, 33> tracked_{};
+  std::array<std::array<double, hal::kAntennas>, 33> since_{};  // when it began tracking, s
   // The last EPHEMERIS sent per PRN, and whether its orbit was wrong.
   std::array<hal::Ephemeris, 33> last_eph_{};
   std::array<bool, 33> have_eph_{};

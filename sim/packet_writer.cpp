@@ -1,10 +1,12 @@
 #include "sim/packet_writer.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "hal/codec.hpp"
+#include "sim/constants.hpp"
 #include "sim/faults.hpp"
 
 namespace gpsatt::sim {
@@ -63,6 +65,63 @@ void PacketWriter::writeBytes(const std::uint8_t* buf, std::size_t n) {
 void PacketWriter::finish() {
   if (faults_ != nullptr) {
     faults_->flush([this](const std::uint8_t* b, std::size_t n) { writeBytes(b, n); });
+  }
+}
+
+void PacketWriter::trackAcquisitions(const Scenario& sc, const EpochTruth& ep) {
+  if (ep.index == 0) {
+    format_ = static_cast<std::uint8_t>(sc.receiver_format);
+    integer_rng_ = Rng(deriveSeed(static_cast<std::uint64_t>(sc.seed), 3));
+  }
+  std::array<bool, 33> now{};
+  for (const ChannelTruth& c : ep.channels) {
+    const auto prn = static_cast<std::size_t>(c.prn);
+    now[prn] = true;
+    if (tracked_[prn]) {
+      continue;
+    }
+    acquired_t_[prn] = ep.t;  // acquired at this epoch: new integers (format 2 only draws)
+    if (format_ == hal::kFormatRawPhase) {
+      for (double& n : integer_[prn]) {
+        n = std::floor(integer_rng_.uniform() * 2097152.0) - 1048576.0;  // [-2^20, 2^20)
+      }
+    }
+  }
+  tracked_ = now;
+}
+
+void PacketWriter::fillChannel(const EpochTruth& ep, std::size_t i, hal::MeasurementChannel* c) {
+  const ChannelTruth& t = ep.channels[i];
+  const auto prn = static_cast<std::size_t>(t.prn);
+  c->prn = static_cast<std::uint8_t>(t.prn);
+  c->cn0_dbhz = {kReceiverCn0DbHz, kReceiverCn0DbHz, kReceiverCn0DbHz, kReceiverCn0DbHz};
+  if (format_ == hal::kFormatV1) {
+    c->flags = hal::kChannelTracking | hal::kChannelAmbiguityResolved;
+    c->cycle_slips = 0;
+    for (std::size_t b = 0; b < 3; ++b) {
+      c->sd_cycles[b] = t.sd.sd_cycles[b];
+    }
+    return;
+  }
+  const double lock = std::floor(ep.t - acquired_t_[prn] + 1e-9);
+  c->antenna_status.fill(hal::kAntennaTracking);
+  c->lock_time_s.fill(static_cast<std::uint16_t>(std::min(lock, 65535.0)));
+  if (format_ == hal::kFormatSingleDifferences) {
+    c->flags = hal::kChannelAmbiguityResolved;
+    for (std::size_t b = 0; b < 3; ++b) {
+      c->sd_cycles[b] = t.sd.sd_cycles[b];
+    }
+    return;
+  }
+  // Format 2: phi_a = rho / lambda + N_a (+ sd_a for a slave), so that
+  // phi_k - phi_0 - (N_k - N_0) is sd_k to the rounding of ~1e8 cycles.
+  const double rho = (t.gps - ep.user.r).norm();
+  const double base = rho / k::kL1Wavelength;
+  for (std::size_t a = 0; a < hal::kAntennas; ++a) {
+    const double own = base + integer_[prn][a];
+    c->phase_cycles[a] = a == 0 ? own : own + t.sd.sd_cycles[a - 1];
+    const bool in_range = rho >= hal::kMinPseudorangeM && rho <= hal::kMaxPseudorangeM;
+    c->pseudorange_m[a] = in_range ? rho : 0.0;
   }
 }
 
@@ -147,18 +206,13 @@ void PacketWriter::writeEpoch(Simulator& sim, const EpochTruth& ep) {
     ar.q = {q.w(), q.x(), q.y(), q.z()};
     send(ar, hal::Apid::AttitudeReference);
   }
+  trackAcquisitions(sc, ep);
   hal::Measurement m;
   m.time = now;
+  m.format = format_;
   m.n_channels = static_cast<std::uint8_t>(ep.channels.size());
   for (std::size_t i = 0; i < ep.channels.size() && i < hal::kMaxChannels; ++i) {
-    hal::MeasurementChannel& c = m.channels[i];
-    c.prn = static_cast<std::uint8_t>(ep.channels[i].prn);
-    c.flags = hal::kChannelTracking | hal::kChannelAmbiguityResolved;
-    c.cycle_slips = 0;
-    c.cn0_dbhz = {kReceiverCn0DbHz, kReceiverCn0DbHz, kReceiverCn0DbHz, kReceiverCn0DbHz};
-    for (std::size_t b = 0; b < 3; ++b) {
-      c.sd_cycles[b] = ep.channels[i].sd.sd_cycles[b];
-    }
+    fillChannel(ep, i, &m.channels[i]);
   }
   if (faults_ != nullptr) {
     faults_->measurement(&m);

@@ -5,6 +5,13 @@
 //   at the start and every 2 h: EPHEMERIS for every GPS satellite, toe = now;
 //   every epoch   NAVIGATION, then (known mode, calibration window)
 //                 ATTITUDE_REFERENCE, then MEASUREMENT, which closes the epoch.
+// MEASUREMENT is in the scenario's [receiver] format (hal/ICD.md 3.1):
+//   0  version 1 (the default; its bytes are those of before version 2);
+//   1  per-antenna status, slip count, lock time; the single differences;
+//   2  the same block; per antenna the raw carrier phase (the geometric
+//      range in cycles, an integer per antenna drawn at acquisition from the
+//      stream deriveSeed(seed, 3), the single difference on the slaves) and
+//      the pseudorange (the geometric range, 0 outside the ICD's bounds).
 #pragma once
 
 #include <array>
@@ -12,6 +19,7 @@
 
 #include "hal/link.hpp"
 #include "hal/packets.hpp"
+#include "sim/rng.hpp"
 #include "sim/simulator.hpp"
 
 namespace gpsatt::sim {
@@ -46,8 +54,18 @@ class PacketWriter {
   void send(const P& p, hal::Apid apid);
   void writeBytes(const std::uint8_t* buf, std::size_t n);
 
+  void fillChannel(const EpochTruth& ep, std::size_t i, hal::MeasurementChannel* c);
+  void trackAcquisitions(const Scenario& sc, const EpochTruth& ep);
+
   hal::Link& link_;
   FaultInjector* faults_ = nullptr;
+  std::uint8_t format_ = hal::kFormatV1;
+  // Per PRN (index = PRN): tracked at the previous epoch, when it was
+  // acquired (s), and format 2's integer per antenna (cycles).
+  std::array<bool, 33> tracked_{};
+  std::array<double, 33> acquired_t_{};
+  std::array<std::array<double, hal::kAntennas>, 33> integer_{};
+  Rng integer_rng_{0};
   std::array<std::uint16_t, 16> seq_{};
   std::array<int, 64> iode_{};
   double last_ephemeris_t_ = -1.0;

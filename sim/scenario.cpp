@@ -169,6 +169,10 @@ Scenario parseScenario(const std::string& text, const std::string& file,
   no["phase_sigma_m"] = [&](const toml::node& n, const std::string& k) {
     s.phase_sigma_m = rd.number(n, k, 0.0, 0.1);
   };
+  auto& rc = schema["receiver"];
+  rc["format"] = [&](const toml::node& n, const std::string& k) {
+    s.receiver_format = rd.integer(n, k, 0, 2);  // hal/ICD.md 3.1's formats
+  };
   auto& fl = schema["flight"];
   fl["calibration_mode"] = [&](const toml::node& n, const std::string& k) {
     s.calibration_mode = rd.choice(n, k, {"known", "unknown"});
@@ -295,6 +299,8 @@ std::string formatScenario(const Scenario& s) {
     << "[noise]\n"
     << "enabled = " << b(s.noise_enabled) << "\n"
     << "phase_sigma_m = " << num(s.phase_sigma_m) << "\n\n"
+    << "[receiver]\n"
+    << "format = " << s.receiver_format << "\n\n"
     << "[flight]\n"
     << "calibration_mode = " << str(s.calibration_mode) << "\n"
     << "hidden_units = " << s.hidden_units << "\n"

@@ -59,6 +59,11 @@ struct Scenario {
   // [noise]
   bool noise_enabled = true;
   double phase_sigma_m = 0.0005;
+  // [receiver]
+  // MEASUREMENT format (hal/ICD.md 3.1): 0 version 1 (default, the flight
+  // module's input today), 1 per-antenna status + single differences, 2
+  // per-antenna raw phase + pseudorange.
+  std::int64_t receiver_format = 0;
   // [flight]
   std::string calibration_mode = "unknown";  // "known" | "unknown"
   std::int64_t hidden_units = 40;

@@ -18,6 +18,7 @@ gpsatt_add_test(sim SOURCES
   test_packet_writer.cpp
   test_faults_spec.cpp
   test_faults.cpp
+  test_receiver_formats.cpp
   LIBS gpsatt_sim HOST_ONLY)
 if(TARGET test_sim)
   target_compile_definitions(test_sim PRIVATE GPSATT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
