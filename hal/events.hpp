@@ -42,6 +42,8 @@ enum class EventId : std::uint16_t {
   NavigationMissing = 19,
   IdentityAccepted = 20,
   InertialEpochMissing = 21,
+  BaselinesExcluded = 22,
+  MeasurementFormatUnsupported = 23,
 };
 
 // One numeric argument: what it is and its unit (or, for a code, the table
@@ -111,6 +113,12 @@ inline constexpr EventSpec kEventTable[] = {
      {{{"validation loss", event_unit::kLoss}}}},
     {EventId::InertialEpochMissing, "no inertial epoch yet: epoch not processed",
      Severity::Warning, {}},
+    {EventId::BaselinesExcluded, "baselines excluded from a channel (antenna not tracking, slipped or flagged)",
+     Severity::Warning,
+     {{{"PRN", "1..32"}, {"baselines excluded", "bit k-1 for baseline k"},
+       {"baselines left", event_unit::kCount}}}},
+    {EventId::MeasurementFormatUnsupported, "MEASUREMENT format not supported by the flight module: epoch not processed",
+     Severity::Warning, {{{"format", "hal/ICD.md 3.1 code"}}}},
 };
 // clang-format on
 

@@ -122,12 +122,17 @@ enum class HealthField : std::uint8_t {
   MeasureChannelsNoEphemeris,
   MeasureChannelsNoReference,
   MeasureReferencesUnused,
+  MeasureBaselinesExcluded,
+  MeasureChannelsReduced,
+  MeasureChannelsUnsupported,
+  MeasureFormatChanges,
   // The los stage (los::LosCounters, by los::count).
   LosAccepted,
   LosNotFinite,
   LosOutsideUnitDisk,
   LosBelowMask,
   LosNotConfigured,
+  LosTooFewBaselines,
   // The ephemeris store (ephemeris::EphemerisCounters).
   EphAccepted,
   EphBadPrn,

@@ -6,6 +6,7 @@ namespace {
 using F = HealthField;
 
 // Units.
+constexpr const char* kBaselines = "baselines";
 constexpr const char* kBytes = "bytes";
 constexpr const char* kChannels = "channels";
 constexpr const char* kCommands = "commands";
@@ -123,11 +124,16 @@ constexpr HealthFieldSpec kHealthTable[] = {
     {F::MeasureChannelsNoEphemeris, "measure_channels_no_ephemeris", kChannels, kMeasure, "channels without a usable ephemeris"},
     {F::MeasureChannelsNoReference, "measure_channels_no_reference", kChannels, kMeasure, "channels whose reference LOS could not be formed"},
     {F::MeasureReferencesUnused, "measure_references_unused", kPackets, kMeasure, "known mode: an ATTITUDE_REFERENCE of another epoch"},
+    {F::MeasureBaselinesExcluded, "measure_baselines_excluded", kBaselines, kMeasure, "format 1: baselines of a resolved channel excluded (antenna 0 or k not tracking, slipped since the previous epoch, lost-lock or half-cycle bit)"},
+    {F::MeasureChannelsReduced, "measure_channels_reduced", kChannels, kMeasure, "format 1: channels measured on two baselines only"},
+    {F::MeasureChannelsUnsupported, "measure_channels_unsupported", kChannels, kMeasure, "channels of a MEASUREMENT format the module does not process (format 2)"},
+    {F::MeasureFormatChanges, "measure_format_changes", kPackets, kMeasure, "MEASUREMENT packets whose format differs from the previous one's"},
     {F::LosAccepted, "los_accepted", kChannels, kLos, "LOS estimated (usable)"},
     {F::LosNotFinite, "los_not_finite", kChannels, kLos, "rejected: not finite"},
     {F::LosOutsideUnitDisk, "los_outside_unit_disk", kChannels, kLos, "rejected: outside the unit disk"},
     {F::LosBelowMask, "los_below_mask", kChannels, kLos, "rejected: below the elevation mask"},
     {F::LosNotConfigured, "los_not_configured", kChannels, kLos, "rejected: no array geometry"},
+    {F::LosTooFewBaselines, "los_too_few_baselines", kChannels, kLos, "rejected: fewer than two non-collinear usable baselines"},
     {F::EphAccepted, "eph_accepted", kSets, kEphemeris, "broadcast sets stored"},
     {F::EphBadPrn, "eph_bad_prn", kQueries, kEphemeris, "a PRN outside 1..32 (set or query)"},
     {F::EphInvalid, "eph_invalid", kSets, kEphemeris, "sets refused: fields non-finite or out of range"},

@@ -16,6 +16,11 @@ struct MeasureCounters {
   std::uint32_t channels_no_ephemeris = 0;
   std::uint32_t channels_no_reference = 0;
   std::uint32_t references_unused = 0;  // known mode: an ATTITUDE_REFERENCE of another epoch
+  // MEASUREMENT version 2 (hal/ICD.md 3.1).
+  std::uint32_t baselines_excluded = 0;    // format 1: per baseline of a resolved channel
+  std::uint32_t channels_reduced = 0;      // format 1: LOS from two baselines
+  std::uint32_t channels_unsupported = 0;  // format 2 (issue 15 resolves its integers)
+  std::uint32_t format_changes = 0;        // a packet of another format than the previous one
 };
 
 struct ModuleCounters {

@@ -73,6 +73,7 @@ Status FlightModule::init(hal::Link* uplink, hal::Link* downlink, TickSource tic
   inputs_ = EpochInputs{};
   housekeeping_.reset();
   counters_ = ModuleCounters{};
+  history_ = TrackHistory{};  // no packet before this one
   initialised_ = true;
   boot_pending_ = true;  // raised with the first packet's time: the module has no clock before
   return Status::Ok;

@@ -108,6 +108,7 @@ class FlightModule {
   hal::GpsTime last_packet_time_{};  // the module's clock: the latest packet's time tag
   Params params_{};
   los::LosGeometry geometry_{};
+  TrackHistory history_{};  // per PRN, the previous MEASUREMENT's slip counts
   hal::Link* uplink_ = nullptr;
 
   hal::Decoder decoder_;

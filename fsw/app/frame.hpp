@@ -41,7 +41,7 @@ struct EpochData {
 // predecessor left Ready and moves each on or out.
 enum class ChannelState : std::uint8_t {
   Empty = 0,    // beyond the measurement's channel count
-  NotTracking,  // measure: not tracking on every antenna, or the ambiguity unresolved
+  NotTracking,  // measure: not tracking (fewer than two usable baselines), or unresolved
   NoEphemeris,  // measure: no usable broadcast set for the PRN
   NoReference,  // measure: no reference LOS (degenerate user-satellite geometry)
   Ready,        // measure: reference LOS and single differences, awaiting the LOS stage
@@ -53,8 +53,9 @@ struct ChannelData {
   std::uint8_t prn = 0;
   ChannelState state = ChannelState::Empty;
   // measure
-  Vec3 ref = Vec3::UnitZ();                         // reference LOS s, inertial, unit
-  std::array<double, cap::kBaselines> sd_cycles{};  // the channel's single differences
+  Vec3 ref = Vec3::UnitZ();                          // reference LOS s, inertial, unit
+  std::array<double, cap::kBaselines> sd_cycles{};   // the channel's single differences
+  los::BaselineMask baselines = los::kAllBaselines;  // those usable (format 1 may drop one)
   // los
   los::LosReject reject = los::LosReject::None;
   Vec3 raw = Vec3::UnitZ();  // body LOS from the raw single differences, unit

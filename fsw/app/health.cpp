@@ -199,6 +199,14 @@ std::uint32_t health_value(hal::HealthField f, const HealthSources& s) {
       return s.module.measure.channels_no_reference;
     case F::MeasureReferencesUnused:
       return s.module.measure.references_unused;
+    case F::MeasureBaselinesExcluded:
+      return s.module.measure.baselines_excluded;
+    case F::MeasureChannelsReduced:
+      return s.module.measure.channels_reduced;
+    case F::MeasureChannelsUnsupported:
+      return s.module.measure.channels_unsupported;
+    case F::MeasureFormatChanges:
+      return s.module.measure.format_changes;
     case F::LosAccepted:
       return s.module.los.accepted;
     case F::LosNotFinite:
@@ -209,6 +217,8 @@ std::uint32_t health_value(hal::HealthField f, const HealthSources& s) {
       return s.module.los.below_mask;
     case F::LosNotConfigured:
       return s.module.los.not_configured;
+    case F::LosTooFewBaselines:
+      return s.module.los.too_few_baselines;
     case F::EphAccepted:
       return s.ephemeris.accepted;
     case F::EphBadPrn:

@@ -23,7 +23,7 @@ void FlightModule::run_pipeline(const hal::Measurement& m, FrameData* frame) {
   frame->reset();
 
   s.begin_stage(stage_index(Stage::Measure));
-  frame->use = measure(MeasureInputs{m, inputs_, params_}, &ephemerides_, &frame->epoch,
+  frame->use = measure(MeasureInputs{m, inputs_, params_, &history_}, &ephemerides_, &frame->epoch,
                        &frame->channels, &counters_.measure, &tm_);
   s.end_stage(stage_index(Stage::Measure), Status::Ok);  // an unusable epoch is no failure
 

@@ -40,8 +40,8 @@ void calibrate(const EpochData& epoch, const ChannelSet& channels,
   obs.reference = epoch.reference;
   for (std::size_t c = 0; c < channels.n; ++c) {
     const ChannelData& ch = channels.channel[c];
-    if (!ch.usable()) {
-      continue;
+    if (!ch.usable() || ch.baselines != los::kAllBaselines) {
+      continue;  // a two-baseline LOS is not the one the network is trained on
     }
     modes::ObservedChannel& o = obs.channels[obs.n];
     o.prn = ch.prn;

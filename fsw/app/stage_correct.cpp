@@ -12,7 +12,10 @@ void correct(const Params& params, modes::CalibrationController* controller, Cha
   for (std::size_t c = 0; c < channels->n; ++c) {
     ChannelData& ch = channels->channel[c];
     Vec3 u;
-    if (ch.usable() && controller->correct(ch.raw, &u) == Status::Ok) {
+    // A two-baseline LOS (format 1, an antenna lost) has another error than
+    // the three-baseline one the network learnt: raw attitude only.
+    const bool full = ch.baselines == los::kAllBaselines;
+    if (ch.usable() && full && controller->correct(ch.raw, &u) == Status::Ok) {
       ch.cal = u.normalized();
       ch.cal_valid = true;
     }

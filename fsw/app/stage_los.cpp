@@ -14,7 +14,7 @@ void compute_los(const los::LosGeometry& geometry, ChannelSet* channels,
       continue;
     }
     los::LosEstimate est;
-    const Status s = los::estimate_los(geometry, ch.sd_cycles, &est);
+    const Status s = los::estimate_los_from(geometry, ch.sd_cycles, ch.baselines, &est);
     los::count(est, counters);
     ch.reject = est.reason;
     if (s != Status::Ok) {

@@ -14,6 +14,7 @@ namespace {
 // What every channel of the epoch shares.
 struct EpochContext {
   const EpochData& epoch;
+  std::uint8_t format;
   const ephemeris::GpsTime& inertial_epoch;
   const Vec3& user;  // the receiver, inertial frame
   ephemeris::EphemerisStore* ephemerides;
@@ -21,13 +22,67 @@ struct EpochContext {
   telemetry::Telemetry* tm;
 };
 
+std::size_t count_bits(los::BaselineMask m) {
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < cap::kBaselines; ++k) {
+    n += (m >> k) & 1U;
+  }
+  return n;
+}
+
+// Format 1: the baselines whose two antennas track, carry no lost-lock or
+// half-cycle bit and did not slip since the previous packet (`continued`:
+// it had the PRN, with the slip counts `before`).
+los::BaselineMask usable_baselines(const hal::MeasurementChannel& ch, bool continued,
+                                   const std::array<std::uint8_t, hal::kAntennas>& before) {
+  constexpr std::uint8_t kBits =
+      hal::kAntennaTracking | hal::kAntennaLostLock | hal::kAntennaHalfCycle;
+  std::array<bool, hal::kAntennas> ok{};
+  for (std::size_t a = 0; a < hal::kAntennas; ++a) {
+    const bool slipped = continued && ch.antenna_slips[a] != before[a];
+    ok[a] = (ch.antenna_status[a] & kBits) == hal::kAntennaTracking && !slipped;
+  }
+  los::BaselineMask m = 0;
+  for (std::size_t k = 0; k < cap::kBaselines; ++k) {
+    if (ok[0] && ok[k + 1]) {
+      m = static_cast<los::BaselineMask>(m | (1U << k));
+    }
+  }
+  return m;
+}
+
+// Whether the channel's flags (and, format 1, its baselines) let it be
+// used; counts and raises what it excludes.
+bool channel_tracks(const hal::MeasurementChannel& ch, const EpochContext& e,
+                    los::BaselineMask usable) {
+  MeasureCounters* counters = e.counters;
+  if (e.format == hal::kFormatV1) {
+    const std::uint8_t need = hal::kChannelTracking | hal::kChannelAmbiguityResolved;
+    return (ch.flags & need) == need;
+  }
+  if ((ch.flags & hal::kChannelAmbiguityResolved) == 0U) {
+    return false;
+  }
+  const std::size_t left = count_bits(usable);
+  if (left < cap::kBaselines) {
+    counters->baselines_excluded += static_cast<std::uint32_t>(cap::kBaselines - left);
+    const auto excluded = static_cast<unsigned>(~usable & los::kAllBaselines);
+    e.tm->event<hal::EventId::BaselinesExcluded>(e.epoch.time, ch.prn, excluded, left);
+  }
+  if (left == cap::kBaselines - 1) {
+    ++counters->channels_reduced;
+  }
+  return left >= cap::kBaselines - 1;
+}
+
 // One channel: Ready with its reference LOS, or the reason it is not.
-void measure_channel(const hal::MeasurementChannel& ch, const EpochContext& e, ChannelData* out) {
+void measure_channel(const hal::MeasurementChannel& ch, const EpochContext& e,
+                     los::BaselineMask usable, ChannelData* out) {
   const EpochData& epoch = e.epoch;
   MeasureCounters* counters = e.counters;
   out->prn = ch.prn;
-  const std::uint8_t need = hal::kChannelTracking | hal::kChannelAmbiguityResolved;
-  if ((ch.flags & need) != need) {
+  out->baselines = usable;
+  if (!channel_tracks(ch, e, usable)) {
     out->state = ChannelState::NotTracking;
     ++counters->channels_not_tracking;
     return;
@@ -51,6 +106,29 @@ void measure_channel(const hal::MeasurementChannel& ch, const EpochContext& e, C
   out->state = ChannelState::Ready;
 }
 
+// Every packet: the format change count, format 1's usable baselines a
+// channel (all three otherwise), and the history updated for the next one.
+std::array<los::BaselineMask, cap::kMaxChannels> track(const hal::Measurement& m, std::size_t n,
+                                                       TrackHistory* h, MeasureCounters* counters) {
+  if (h->packets > 0U && m.format != h->format) {
+    ++counters->format_changes;
+  }
+  h->format = m.format;
+  ++h->packets;
+  std::array<los::BaselineMask, cap::kMaxChannels> usable{};
+  for (std::size_t c = 0; c < n; ++c) {
+    const hal::MeasurementChannel& ch = m.channels[c];
+    const std::size_t prn = ch.prn <= hal::kMaxPrn ? ch.prn : 0U;  // 1..32 from the decoder
+    const bool continued = prn != 0U && h->seen[prn] != 0U && h->seen[prn] + 1U == h->packets;
+    usable[c] = m.format == hal::kFormatSingleDifferences
+                    ? usable_baselines(ch, continued, h->slips[prn])
+                    : los::kAllBaselines;
+    h->seen[prn] = h->packets;
+    h->slips[prn] = ch.antenna_slips;
+  }
+  return usable;
+}
+
 }  // namespace
 
 EpochUse measure(const MeasureInputs& inputs, ephemeris::EphemerisStore* ephemerides,
@@ -62,6 +140,18 @@ EpochUse measure(const MeasureInputs& inputs, ephemeris::EphemerisStore* ephemer
   epoch->time = m.time;
   epoch->t = to_gps_time(m.time);
   channels->n = m.n_channels > cap::kMaxChannels ? cap::kMaxChannels : m.n_channels;
+  const std::array<los::BaselineMask, cap::kMaxChannels> usable =
+      track(m, channels->n, inputs.history, counters);
+  if (m.format == hal::kFormatRawPhase) {
+    // Raw phase needs on-board ambiguity resolution (issue 15): not yet.
+    counters->channels_unsupported += static_cast<std::uint32_t>(channels->n);
+    for (std::size_t c = 0; c < channels->n; ++c) {
+      channels->channel[c].prn = m.channels[c].prn;
+      channels->channel[c].state = ChannelState::NotTracking;
+    }
+    tm->event<hal::EventId::MeasurementFormatUnsupported>(m.time, m.format);
+    return EpochUse::NoSolution;
+  }
   // The attitude reference of this epoch (known mode), if the ground sent one.
   if (in.have_reference && in.reference.time == m.time) {
     const Quat q(in.reference.q[0], in.reference.q[1], in.reference.q[2], in.reference.q[3]);
@@ -81,9 +171,9 @@ EpochUse measure(const MeasureInputs& inputs, ephemeris::EphemerisStore* ephemer
   const Vec3 user_ecef(in.navigation.position_m[0], in.navigation.position_m[1],
                        in.navigation.position_m[2]);
   const Vec3 user = ephemeris::ecef_to_inertial(user_ecef, epoch->t, in.inertial_epoch);
-  const EpochContext context{*epoch, in.inertial_epoch, user, ephemerides, counters, tm};
+  const EpochContext context{*epoch, m.format, in.inertial_epoch, user, ephemerides, counters, tm};
   for (std::size_t c = 0; c < channels->n; ++c) {
-    measure_channel(m.channels[c], context, &channels->channel[c]);
+    measure_channel(m.channels[c], context, usable[c], &channels->channel[c]);
   }
   return EpochUse::Usable;
 }

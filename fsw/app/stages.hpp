@@ -58,17 +58,35 @@ constexpr std::size_t stage_index(Stage s) {
 
 // ---- measure (stage_measure.cpp)
 
-// What measure reads: the packet, what the packets before it left, the table.
+// Per PRN, what the MEASUREMENT packets before this one said: format 1's
+// "slipped since the previous epoch" compares an antenna's slip count with
+// the one of the packet just before, when that packet had the PRN too.
+struct TrackHistory {
+  std::uint32_t packets = 0;                           // MEASUREMENT packets measured
+  std::array<std::uint32_t, hal::kMaxPrn + 1> seen{};  // `packets` when the PRN was last in one
+  std::array<std::array<std::uint8_t, hal::kAntennas>, hal::kMaxPrn + 1> slips{};
+  std::uint8_t format = hal::kFormatV1;  // the previous packet's
+};
+
+// What measure reads: the packet, what the packets before it left, the
+// table; and the history it keeps (updated with every packet).
 struct MeasureInputs {
   const hal::Measurement& measurement;
   const EpochInputs& inputs;
   const Params& params;
+  TrackHistory* history;
 };
 
 // MEASUREMENT -> the epoch and, per channel, the reference LOS s in the
 // inertial frame and the single differences. NoInertialEpoch or
 // NoNavigation when the epoch cannot be used (no channel is then looked at).
 // Raises EphemerisMissing for a tracked PRN without a usable set.
+// Format 0: a channel needs its tracking and resolved flags. Format 1: the
+// resolved flag, and the usable baselines (antennas 0 and k tracking, no
+// lost-lock or half-cycle bit, neither slip count moved since the previous
+// packet): at least two, else the channel is not tracking; excluded ones
+// are counted and raise BaselinesExcluded. Format 2 is not processed yet
+// (NoSolution, its channels counted, MeasurementFormatUnsupported).
 EpochUse measure(const MeasureInputs& in, ephemeris::EphemerisStore* ephemerides, EpochData* epoch,
                  ChannelSet* channels, MeasureCounters* counters, telemetry::Telemetry* tm);
 

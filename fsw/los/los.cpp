@@ -15,6 +15,27 @@ constexpr double kMaxAbsSdCycles = 1e6;
 // Nearest approach to uz = -1 the projection accepts.
 constexpr double kMinOnePlusUz = 1e-9;
 
+bool sd_usable(double sd) {
+  return std::isfinite(sd) && std::fabs(sd) <= kMaxAbsSdCycles;
+}
+
+// (ux, uy) -> the unit LOS on the +z side, or the reason there is none.
+Status finish_los(const LosGeometry& geometry, const Vec2& xy, LosEstimate* out) {
+  out->xy = xy;
+  const double r2 = xy.squaredNorm();
+  if (r2 > 1.0) {
+    out->reason = LosReject::OutsideUnitDisk;
+    return Status::Rejected;
+  }
+  const double uz = std::sqrt(1.0 - r2);
+  if (uz < geometry.sin_mask) {
+    out->reason = LosReject::BelowMask;
+    return Status::Rejected;
+  }
+  out->u = Vec3(xy.x(), xy.y(), uz);
+  return Status::Ok;
+}
+
 }  // namespace
 
 Status make_geometry(const ArrayParams& params, LosGeometry* out) {
@@ -39,6 +60,18 @@ Status make_geometry(const ArrayParams& params, LosGeometry* out) {
   Mat2 n_inv;
   n_inv << n(1, 1), -n(0, 1), -n(1, 0), n(0, 0);
   n_inv /= det;
+  for (std::size_t e = 0; e < cap::kBaselines; ++e) {  // e: the baseline left out
+    const auto i = static_cast<Eigen::Index>(e == 0 ? 1 : 0);
+    const auto j = static_cast<Eigen::Index>(e == 2 ? 1 : 2);
+    Mat2 m;
+    m << h(i, 0), h(i, 1), h(j, 0), h(j, 1);
+    const double d = m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0);
+    const double s = m.squaredNorm();
+    out->pair_valid[e] = std::fabs(d) > kMinRelativeDeterminant * s;
+    Mat2 inv;
+    inv << m(1, 1), -m(0, 1), -m(1, 0), m(0, 0);
+    out->pair_inverse[e] = out->pair_valid[e] ? Mat2(inv / d) : Mat2(Mat2::Zero());
+  }
   out->design = h;
   out->pseudo_inverse = n_inv * h.transpose();
   out->line_bias_cycles = params.line_bias_cycles;
@@ -58,7 +91,7 @@ Status estimate_los(const LosGeometry& geometry, const PerBaseline& sd_cycles, L
   }
   Vec3 dr;
   for (std::size_t i = 0; i < cap::kBaselines; ++i) {
-    if (!std::isfinite(sd_cycles[i]) || std::fabs(sd_cycles[i]) > kMaxAbsSdCycles) {
+    if (!sd_usable(sd_cycles[i])) {
       out->reason = LosReject::NotFinite;
       return Status::Rejected;
     }
@@ -66,20 +99,51 @@ Status estimate_los(const LosGeometry& geometry, const PerBaseline& sd_cycles, L
         constants::kL1Wavelength * (sd_cycles[i] - geometry.line_bias_cycles[i]);
   }
   const Vec2 xy = geometry.pseudo_inverse * dr;
-  out->xy = xy;
   out->residual_m = (dr - geometry.design * xy).norm();
-  const double r2 = xy.squaredNorm();
-  if (r2 > 1.0) {
-    out->reason = LosReject::OutsideUnitDisk;
+  return finish_los(geometry, xy, out);
+}
+
+Status estimate_los_from(const LosGeometry& geometry, const PerBaseline& sd_cycles,
+                         BaselineMask usable, LosEstimate* out) {
+  if (out == nullptr) {
+    return Status::InvalidArgument;
+  }
+  if ((usable & kAllBaselines) == kAllBaselines) {
+    return estimate_los(geometry, sd_cycles, out);
+  }
+  out->reason = LosReject::None;
+  out->residual_m = 0.0;  // two equations, two unknowns: no redundancy
+  if (!geometry.valid) {
+    out->reason = LosReject::NotConfigured;
+    return Status::NotReady;
+  }
+  std::size_t left_out = cap::kBaselines;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < cap::kBaselines; ++k) {
+    if ((usable & (1U << k)) != 0U) {
+      ++n;
+    } else {
+      left_out = k;
+    }
+  }
+  if (n != 2 || !geometry.pair_valid[left_out]) {
+    out->reason = LosReject::TooFewBaselines;
     return Status::Rejected;
   }
-  const double uz = std::sqrt(1.0 - r2);
-  if (uz < geometry.sin_mask) {
-    out->reason = LosReject::BelowMask;
-    return Status::Rejected;
+  Vec2 dr;
+  Eigen::Index row = 0;
+  for (std::size_t k = 0; k < cap::kBaselines; ++k) {
+    if (k == left_out) {
+      continue;
+    }
+    if (!sd_usable(sd_cycles[k])) {
+      out->reason = LosReject::NotFinite;
+      return Status::Rejected;
+    }
+    dr(row) = constants::kL1Wavelength * (sd_cycles[k] - geometry.line_bias_cycles[k]);
+    ++row;
   }
-  out->u = Vec3(xy.x(), xy.y(), uz);
-  return Status::Ok;
+  return finish_los(geometry, geometry.pair_inverse[left_out] * dr, out);
 }
 
 void count(const LosEstimate& estimate, LosCounters* counters) {
@@ -101,6 +165,9 @@ void count(const LosEstimate& estimate, LosCounters* counters) {
       break;
     case LosReject::BelowMask:
       ++counters->below_mask;
+      break;
+    case LosReject::TooFewBaselines:
+      ++counters->too_few_baselines;
       break;
   }
 }

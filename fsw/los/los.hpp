@@ -31,7 +31,16 @@ struct LosGeometry {
   PerBaseline line_bias_cycles{};
   double sin_mask = 0.0;  // sin(constants::kMaskAngle)
   bool valid = false;
+  // The two-baseline solutions, indexed by the baseline left out (0..2):
+  // the inverse of the 2 x 2 matrix of the other two baselines' (x, y)
+  // rows, in baseline order, and whether they are non-collinear.
+  std::array<Mat2, cap::kBaselines> pair_inverse{};
+  std::array<bool, cap::kBaselines> pair_valid{};
 };
+
+// A set of baselines, bit k - 1 for baseline k = 1..3.
+using BaselineMask = std::uint8_t;
+constexpr BaselineMask kAllBaselines = 0x07;
 
 // Checks the baselines (finite, x-y components spanning the plane) and the
 // biases (finite); Status::NotFinite or Status::Singular and *out unchanged.
@@ -43,6 +52,7 @@ enum class LosReject : std::uint8_t {
   NotFinite,        // a single difference is NaN, infinite or beyond 1e6 cycles
   OutsideUnitDisk,  // ux^2 + uy^2 > 1: no unit vector fits
   BelowMask,        // elevation above the antenna plane below the 15 deg mask
+  TooFewBaselines,  // fewer than two non-collinear usable baselines (estimate_los_from)
 };
 
 struct LosEstimate {
@@ -57,6 +67,13 @@ struct LosEstimate {
 [[nodiscard]] Status estimate_los(const LosGeometry& geometry, const PerBaseline& sd_cycles,
                                   LosEstimate* out);
 
+// The LOS from the usable baselines only (issue 11: a slave antenna lost):
+// all three, estimate_los exactly; two non-collinear ones, (ux, uy) solved
+// from those two and uz from the unit norm (no redundancy: residual 0);
+// fewer, or two collinear ones, Status::Rejected with TooFewBaselines.
+[[nodiscard]] Status estimate_los_from(const LosGeometry& geometry, const PerBaseline& sd_cycles,
+                                       BaselineMask usable, LosEstimate* out);
+
 // Counts of estimate_los outcomes, for telemetry.
 struct LosCounters {
   std::uint32_t accepted = 0;
@@ -64,6 +81,7 @@ struct LosCounters {
   std::uint32_t outside_unit_disk = 0;
   std::uint32_t below_mask = 0;
   std::uint32_t not_configured = 0;
+  std::uint32_t too_few_baselines = 0;
 };
 void count(const LosEstimate& estimate, LosCounters* counters);
 

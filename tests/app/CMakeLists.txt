@@ -1,6 +1,6 @@
 # The app unit: the FlightModule's unit tests (flight, every target) and the
 # end-to-end chain checks (host: simulator -> pipe -> gpsatt-fsw -> gpsatt-tm).
-gpsatt_add_test(app SOURCES test_params.cpp module_fixture.cpp test_flight_module.cpp test_epoch_gaps.cpp test_health.cpp
+gpsatt_add_test(app SOURCES test_params.cpp module_fixture.cpp test_flight_module.cpp test_epoch_gaps.cpp test_health.cpp test_measurement_formats.cpp
   test_health_stream.cpp LIBS gpsatt_hal_tm)
 
 if(GPSATT_HOST_PROGRAMS)
@@ -30,4 +30,4 @@ if(GPSATT_HOST_PROGRAMS)
 endif()
 
 # What needs the simulator's geometry (host only).
-gpsatt_add_test(app_sim SOURCES test_flight_module_sim.cpp LIBS gpsatt_sim gpsatt_hal_tm HOST_ONLY)
+gpsatt_add_test(app_sim SOURCES test_flight_module_sim.cpp test_flight_module_formats.cpp LIBS gpsatt_sim gpsatt_hal_tm HOST_ONLY)

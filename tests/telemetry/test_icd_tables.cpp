@@ -62,6 +62,6 @@ TEST(IcdTables, GeneratedHealthRowsNameEachCounterWithItsUnitAndSource) {
                "packets accepted |\n") != std::string::npos);
   CHECK(t.find("| 16 | seq_measurement_gaps | gaps | decoder (hal::Decoder) |") !=
         std::string::npos);
-  CHECK(t.find("| 116 | cal_frames_training | frames |") != std::string::npos);
-  CHECK(t.find("| 117 |") == std::string::npos);
+  CHECK(t.find("| 121 | cal_frames_training | frames |") != std::string::npos);
+  CHECK(t.find("| 122 |") == std::string::npos);
 }

@@ -1,0 +1,231 @@
+// The flight module on the simulator's MEASUREMENT formats (hal/ICD.md 3.1,
+// host only: sim/ is ground code): format 1 flies as format 0 does; with a
+// slave antenna failed, format 1's per-antenna status keeps the attitude
+// flowing on the two baselines left (format 0 loses it); a counted slip
+// excludes its antenna's baselines for the epoch of the slip; format 2 is
+// counted as unsupported.
+#include "fsw/app/flight_module.hpp"
+#include "hal/decoder.hpp"
+#include "hal/events.hpp"
+#include "sim/faults.hpp"
+#include "sim/packet_writer.hpp"
+#include "sim/scenario.hpp"
+#include "sim/simulator.hpp"
+#include "tests/support/fake_links.hpp"
+#include "tests/support/ground.hpp"
+
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "CppUTest/TestHarness.h"
+
+namespace hal = gpsatt::hal;
+using gpsatt::Status;
+using gpsatt::app::FlightModule;
+
+namespace {
+
+constexpr int kEpochs = 24;  // t = 0 .. 6900 s
+FlightModule g_module;       // static storage: the module is large
+gpsatt::test::BufferLink<1 << 17> g_up;
+gpsatt::test::BufferLink<1 << 18> g_down;
+hal::Decoder g_ground;
+
+struct Flight {
+  std::vector<hal::TmAttitude> attitude;  // one a frame
+  std::vector<hal::TmEvent> events;
+  gpsatt::app::ModuleCounters counters;
+  std::uint32_t window_entries = 0;  // LOS the calibration window took
+  int steady_prn = 0;                // a PRN in every epoch 6..20 (for the slips)
+};
+
+// The scenario's first kEpochs epochs, faults injected, flown through the module.
+void fly(int format, const std::string& faults, Flight* out) {
+  g_up = {};
+  g_down = {};
+  const gpsatt::sim::Scenario sc = gpsatt::sim::parseScenario(
+      "[scenario]\ncalibration_hours = 3.0\nevaluation_hours = 3.0\n[receiver]\nformat = " +
+          std::to_string(format) + "\n" + faults,
+      "t.toml", ".");
+  gpsatt::sim::Simulator sim(sc);
+  gpsatt::test::VectorLink link;
+  std::ostringstream csv;
+  gpsatt::sim::FaultInjector injector(sc, &csv);
+  gpsatt::sim::PacketWriter w(link);
+  w.setFaults(&injector);
+  std::vector<std::vector<int>> prns;
+  for (int k = 0; k < kEpochs; ++k) {
+    const gpsatt::sim::EpochTruth ep = sim.next();
+    w.writeEpoch(sim, ep);
+    prns.emplace_back();
+    for (const auto& c : ep.channels) {
+      prns.back().push_back(c.prn);
+    }
+  }
+  w.finish();
+  CHECK(g_up.put_raw(link.bytes.data(), link.bytes.size()));
+  gpsatt::app::Params p;
+  gpsatt::param::Id bad = gpsatt::param::Id::None;
+  CHECK(g_module.configure(p, &bad) == Status::Ok);
+  CHECK(g_module.init(&g_up, &g_down, nullptr, nullptr) == Status::Ok);
+  const std::uint32_t entries_before = g_module.calibration().window().counters().entries_added;
+  for (int i = 0; i < 100000; ++i) {
+    if (g_module.step().end_of_stream) {
+      (void)g_module.finish();
+      break;
+    }
+  }
+  out->counters = g_module.counters();
+  out->window_entries = g_module.calibration().window().counters().entries_added - entries_before;
+  (void)gpsatt::test::for_each_tm_packet(&g_ground, g_down.bytes.data(), g_down.size,
+                                         [&](const hal::Packet& pk) {
+                                           if (pk.apid == hal::Apid::TmAttitude) {
+                                             out->attitude.push_back(pk.body.tm_attitude);
+                                           } else if (pk.apid == hal::Apid::TmEvent) {
+                                             out->events.push_back(pk.body.tm_event);
+                                           }
+                                         });
+  for (int prn : prns[6]) {
+    bool all = true;
+    for (int k = 6; k <= 20; ++k) {
+      bool here = false;
+      for (int q : prns[static_cast<std::size_t>(k)]) {
+        here = here || q == prn;
+      }
+      all = all && here;
+    }
+    if (all && out->steady_prn == 0) {
+      out->steady_prn = prn;
+    }
+  }
+}
+
+int events_of(const Flight& f, hal::EventId id) {
+  int n = 0;
+  for (const auto& e : f.events) {
+    n += e.id == static_cast<std::uint16_t>(id) ? 1 : 0;
+  }
+  return n;
+}
+
+double seconds_of(const hal::GpsTime& t) {
+  return static_cast<double>(t.tow_ns) * 1e-9;  // week 1134 from 0 s
+}
+
+// The angle between two raw quaternions, arc-minutes (from the chord, not
+// an acos: exact for equal quaternions).
+double arcmin_between(const hal::TmAttitude& a, const hal::TmAttitude& b) {
+  double minus = 0.0;
+  double plus = 0.0;
+  for (std::size_t i = 0; i < 4; ++i) {
+    minus += (a.raw_q[i] - b.raw_q[i]) * (a.raw_q[i] - b.raw_q[i]);
+    plus += (a.raw_q[i] + b.raw_q[i]) * (a.raw_q[i] + b.raw_q[i]);
+  }
+  const double chord = std::sqrt(std::fmin(minus, plus));
+  return 4.0 * std::asin(std::fmin(1.0, chord / 2.0)) * 180.0 / 3.141592653589793 * 60.0;
+}
+
+}  // namespace
+
+TEST_GROUP(FlightModuleFormats){};
+
+TEST(FlightModuleFormats, FormatOneFliesBitForBitAsFormatZero) {
+  Flight zero, one;
+  fly(0, "", &zero);
+  fly(1, "", &one);
+  LONGS_EQUAL(kEpochs, zero.counters.raw_solutions);
+  LONGS_EQUAL(kEpochs, one.counters.raw_solutions);
+  LONGS_EQUAL(zero.attitude.size(), one.attitude.size());
+  for (std::size_t k = 0; k < zero.attitude.size(); ++k) {
+    for (std::size_t i = 0; i < 4; ++i) {
+      DOUBLES_EQUAL(zero.attitude[k].raw_q[i], one.attitude[k].raw_q[i], 0.0);
+    }
+    LONGS_EQUAL(zero.attitude[k].n_sv, one.attitude[k].n_sv);
+  }
+  LONGS_EQUAL(0, one.counters.measure.baselines_excluded);
+  LONGS_EQUAL(0, one.counters.measure.format_changes);
+}
+
+TEST(FlightModuleFormats, AFailedSlaveAntennaKeepsTheAttitudeFlowingInFormatOne) {
+  const std::string fault =
+      "[[faults]]\nkind = \"antenna_failure\"\nantenna = 2\nstart_s = 1800\nstop_s = 4500\n";
+  Flight nominal, v1, v2;
+  fly(1, "", &nominal);
+  fly(0, fault, &v1);
+  fly(1, fault, &v2);
+  // Format 0: one flag for all four antennas, no channel left for 9 epochs.
+  LONGS_EQUAL(9, v1.counters.no_solution);
+  // Format 1: an attitude every epoch, from baselines 1 and 3 while antenna 2 is off.
+  LONGS_EQUAL(kEpochs, v2.counters.raw_solutions);
+  LONGS_EQUAL(0, v2.counters.no_solution);
+  CHECK(v2.counters.measure.channels_reduced > 0);
+  LONGS_EQUAL(v2.counters.measure.channels_reduced, v2.counters.measure.baselines_excluded);
+  CHECK(events_of(v2, hal::EventId::BaselinesExcluded) > 0);
+  for (const auto& e : v2.events) {
+    if (e.id == static_cast<std::uint16_t>(hal::EventId::BaselinesExcluded)) {
+      DOUBLES_EQUAL(2.0, e.args[1], 0.0);  // baseline 2 (bit 1)
+      DOUBLES_EQUAL(2.0, e.args[2], 0.0);  // two left
+    }
+  }
+  LONGS_EQUAL(nominal.attitude.size(), v2.attitude.size());
+  double worst = 0.0;
+  for (std::size_t k = 0; k < v2.attitude.size(); ++k) {
+    const double t = seconds_of(v2.attitude[k].time);
+    const double d = arcmin_between(nominal.attitude[k], v2.attitude[k]);
+    CHECK_EQUAL(1, v2.attitude[k].raw_valid);
+    if (t < 1800.0 || t >= 4500.0) {
+      DOUBLES_EQUAL(0.0, d, 1e-9);  // outside the fault: the nominal attitude
+    } else {
+      worst = std::fmax(worst, d);
+    }
+  }
+  printf("\n  two-baseline raw attitude against the nominal, worst: %.3f arcmin\n", worst);
+  CHECK(worst > 0.0);   // the two-baseline LOS differ
+  CHECK(worst < 30.0);  // and still give the attitude (arc-minutes)
+  // Calibration: no two-baseline LOS entered the window (a reduced channel
+  // may also have failed a later stage: at most that many fewer entries).
+  CHECK(v2.window_entries >= nominal.window_entries - v2.counters.measure.channels_reduced);
+  CHECK(v2.window_entries + 10U < nominal.window_entries);
+}
+
+TEST(FlightModuleFormats, ACountedSlipExcludesItsBaselinesForTheEpochOfTheSlip) {
+  Flight probe;
+  fly(1, "", &probe);
+  CHECK(probe.steady_prn > 0);
+  const std::string prn = std::to_string(probe.steady_prn);
+  for (int antenna = 0; antenna <= 1; ++antenna) {
+    for (int counter = 0; counter < 2; ++counter) {
+      Flight f;
+      fly(1,
+          "[[faults]]\nkind = \"cycle_slip\"\nprn = " + prn + "\nantenna = " +
+              std::to_string(antenna) + "\nsize = 3\nstart_s = 2100\nstop_s = 3600\ncounter = " +
+              (counter ? "true" : "false") + "\n",
+          &f);
+      // The master's slip takes its three baselines (and so the channel),
+      // a slave's its own one; only when the receiver says so.
+      const std::uint32_t want = counter ? (antenna == 0 ? 3 : 1) : 0;
+      LONGS_EQUAL(want, f.counters.measure.baselines_excluded);
+      LONGS_EQUAL(counter && antenna == 1 ? 1 : 0, f.counters.measure.channels_reduced);
+      LONGS_EQUAL(counter ? 1 : 0, events_of(f, hal::EventId::BaselinesExcluded));
+      LONGS_EQUAL(kEpochs, f.counters.raw_solutions);
+    }
+  }
+}
+
+TEST(FlightModuleFormats, FormatTwoIsCountedAsUnsupported) {
+  Flight f;
+  fly(2, "", &f);
+  LONGS_EQUAL(0, f.counters.raw_solutions);
+  LONGS_EQUAL(kEpochs, f.counters.no_solution);
+  CHECK(f.counters.measure.channels_unsupported >= 4U * kEpochs);
+  CHECK(events_of(f, hal::EventId::MeasurementFormatUnsupported) > 0);
+  for (const auto& e : f.events) {
+    if (e.id == static_cast<std::uint16_t>(hal::EventId::MeasurementFormatUnsupported)) {
+      DOUBLES_EQUAL(2.0, e.args[0], 0.0);
+    }
+  }
+}
