@@ -150,25 +150,16 @@ void count(const LosEstimate& estimate, LosCounters* counters) {
   if (counters == nullptr) {
     return;
   }
-  switch (estimate.reason) {
-    case LosReject::None:
-      ++counters->accepted;
-      break;
-    case LosReject::NotConfigured:
-      ++counters->not_configured;
-      break;
-    case LosReject::NotFinite:
-      ++counters->not_finite;
-      break;
-    case LosReject::OutsideUnitDisk:
-      ++counters->outside_unit_disk;
-      break;
-    case LosReject::BelowMask:
-      ++counters->below_mask;
-      break;
-    case LosReject::TooFewBaselines:
-      ++counters->too_few_baselines;
-      break;
+  // One counter a reason, in LosReject order.
+  std::uint32_t* const by_reason[] = {&counters->accepted,   &counters->not_configured,
+                                      &counters->not_finite, &counters->outside_unit_disk,
+                                      &counters->below_mask, &counters->too_few_baselines};
+  static_assert(sizeof(by_reason) / sizeof(by_reason[0]) ==
+                    static_cast<std::size_t>(LosReject::TooFewBaselines) + 1,
+                "a counter for every LosReject");
+  const auto i = static_cast<std::size_t>(estimate.reason);
+  if (i < sizeof(by_reason) / sizeof(by_reason[0])) {
+    ++*by_reason[i];
   }
 }
 

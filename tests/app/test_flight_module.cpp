@@ -14,8 +14,8 @@
 
 using gpsatt::Status;
 using gpsatt::app::FlightModule;
-using gpsatt::param::Id;
 using gpsatt::app::Params;
+using gpsatt::param::Id;
 namespace hal = gpsatt::hal;
 
 namespace {
@@ -34,6 +34,24 @@ int events_of(hal::EventId id, hal::TmEvent* last) {
 
 hal::Measurement measurement(std::uint64_t t, std::uint8_t flags) {
   return gpsatt::test::measurement_at(t, flags);
+}
+
+hal::Measurement g_m;  // file scope: the targets' test stacks are small
+
+// A measurement at t in `format` (1 or 2: every antenna tracking, format
+// 1's channels resolved; 2's values zero, as when not tracking).
+void put_format(std::uint64_t t, std::uint8_t format) {
+  g_m = measurement(t, hal::kChannelTracking | hal::kChannelAmbiguityResolved);
+  g_m.format = format;
+  for (std::size_t c = 0; c < g_m.n_channels; ++c) {
+    hal::MeasurementChannel& ch = g_m.channels[c];
+    ch.flags = format == hal::kFormatSingleDifferences ? hal::kChannelAmbiguityResolved : 0;
+    ch.antenna_status.fill(hal::kAntennaTracking);
+    if (format == hal::kFormatRawPhase) {
+      ch.sd_cycles = {0.0, 0.0, 0.0};
+    }
+  }
+  CHECK(g_up.put(g_m));
 }
 
 // The inertial epoch (t = 0), as the simulator sends it first.
@@ -232,7 +250,8 @@ TEST(FlightModule, ATableWhoseBaselinesTheLosSolverCannotInvertIsRefusedByTheTab
   bad = Id::None;
   CHECK(g_module.configure(p, &bad) == Status::InvalidArgument);
   CHECK(bad == Id::Baselines);
-  DOUBLES_EQUAL(0.0, (g_module.params().array.baselines_m[2] - Params{}.array.baselines_m[2]).norm(),
+  DOUBLES_EQUAL(0.0,
+                (g_module.params().array.baselines_m[2] - Params{}.array.baselines_m[2]).norm(),
                 0.0);  // the previous table stays
 }
 
@@ -425,4 +444,31 @@ TEST(FlightModule, SetHiddenUnitsIsAcceptedAndResizesTheNetwork) {
   UNSIGNED_LONGS_EQUAL(1, e.n_args);
   DOUBLES_EQUAL(20.0, e.args[0], 0.0);
   LONGS_EQUAL(0, events_of(hal::EventId::CommandRefused, &e));
+}
+
+// MEASUREMENT formats (hal/ICD.md 3.1): a change of format is counted,
+// format 2 is counted as unsupported with its event, and a power-on forgets
+// the packets before it.
+TEST(FlightModule, AChangeOfFormatIsCountedAndFormatTwoIsUnsupported) {
+  CHECK(g_up.put(measurement(300, hal::kChannelTracking | hal::kChannelAmbiguityResolved)));
+  put_format(600, hal::kFormatSingleDifferences);
+  put_format(900, hal::kFormatSingleDifferences);
+  put_format(1200, hal::kFormatRawPhase);
+  CHECK(run_to_end());
+  const gpsatt::app::MeasureCounters& m = g_module.counters().measure;
+  UNSIGNED_LONGS_EQUAL(2, m.format_changes);        // 0 -> 1, 1 -> 2
+  UNSIGNED_LONGS_EQUAL(2, m.channels_unsupported);  // format 2's two channels
+  hal::TmEvent last{};
+  CHECK_EQUAL(1, events_of(hal::EventId::MeasurementFormatUnsupported, &last));
+  DOUBLES_EQUAL(2.0, last.args[0], 0.0);
+  UNSIGNED_LONGS_EQUAL(4, g_module.counters().epochs_unusable);
+}
+
+TEST(FlightModule, APowerOnForgetsTheFormatSeenBefore) {
+  put_format(300, hal::kFormatSingleDifferences);
+  CHECK(run_to_end());
+  CHECK(gpsatt::test::start_module());  // init() again: no packet before the next one
+  put_format(600, hal::kFormatV1);
+  CHECK(run_to_end());
+  UNSIGNED_LONGS_EQUAL(0, g_module.counters().measure.format_changes);
 }

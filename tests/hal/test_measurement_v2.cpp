@@ -58,6 +58,29 @@ void expect(DecodeStatus want, DecodeStatus got) {
   STRCMP_EQUAL(decode_status_name(want), decode_status_name(got));
 }
 
+// A binary64 field bounded by +-limit: NaN and infinities are not finite,
+// both limits accepted (`other` is another field of the same range), a
+// value just beyond (`beyond`) out of range.
+void expect_bounded(double* field, double* other, double limit, double beyond) {
+  *field = kNaN;
+  expect(DecodeStatus::NotFinite, round());
+  *field = -kInf;
+  expect(DecodeStatus::NotFinite, round());
+  *field = -limit;
+  *other = limit;
+  expect(DecodeStatus::Accepted, round());
+  *field = beyond;
+  expect(DecodeStatus::ValueOutOfRange, round());
+}
+
+// The decoded g_out encodes to the bytes g_buf it was decoded from.
+void expect_encodes_back() {
+  const EncodeResult e = encode(g_out, g_buf2, sizeof g_buf2);
+  CHECK_TRUE(e.ok());
+  UNSIGNED_LONGS_EQUAL(g_n, e.size);
+  MEMCMP_EQUAL(g_buf, g_buf2, g_n);
+}
+
 void expect_channels_equal(const Measurement& a, const Measurement& b) {
   UNSIGNED_LONGS_EQUAL(a.format, b.format);
   UNSIGNED_LONGS_EQUAL(a.n_channels, b.n_channels);
@@ -107,10 +130,7 @@ TEST(MeasurementV2, FormatsOneAndTwoRoundTripBitForBit) {
     test::make_measurement_v2(f, 12, 7.0, &g_in);
     expect(DecodeStatus::Accepted, round());
     expect_channels_equal(g_in.body.measurement, g_out.body.measurement);
-    const EncodeResult e = encode(g_out, g_buf2, sizeof g_buf2);
-    CHECK_TRUE(e.ok());
-    UNSIGNED_LONGS_EQUAL(g_n, e.size);
-    MEMCMP_EQUAL(g_buf, g_buf2, g_n);
+    expect_encodes_back();
   }
 }
 
@@ -156,10 +176,7 @@ TEST(MeasurementV2, AFormatZeroPacketConvertsToPerAntennaFields) {
   }
   UNSIGNED_LONGS_EQUAL(77, m.channels[2].antenna_slips[0]);
   // The converted packet encodes back to the same version-1 bytes.
-  const EncodeResult e = encode(g_out, g_buf2, sizeof g_buf2);
-  CHECK_TRUE(e.ok());
-  UNSIGNED_LONGS_EQUAL(g_n, e.size);
-  MEMCMP_EQUAL(g_buf, g_buf2, g_n);
+  expect_encodes_back();
 }
 
 TEST(MeasurementV2, TheEncoderRefusesAnUnknownFormat) {
@@ -275,15 +292,7 @@ TEST(MeasurementV2, CarrierToNoiseIsFiniteWithinZeroToHundredAndZeroWhenNotTrack
 
 TEST(MeasurementV2, SingleDifferencesAreFiniteBoundedAndZeroUnlessBothAntennasTrack) {
   test::make_measurement_v2(kFormatSingleDifferences, 3, 1.0, &g_in);
-  ch(0).sd_cycles[2] = kNaN;
-  expect(DecodeStatus::NotFinite, round());
-  ch(0).sd_cycles[2] = -kInf;
-  expect(DecodeStatus::NotFinite, round());
-  ch(0).sd_cycles[2] = -1e6;
-  ch(0).sd_cycles[0] = 1e6;
-  expect(DecodeStatus::Accepted, round());
-  ch(0).sd_cycles[2] = -1.0000000001e6;
-  expect(DecodeStatus::ValueOutOfRange, round());
+  expect_bounded(&ch(0).sd_cycles[2], &ch(0).sd_cycles[0], 1e6, -1.0000000001e6);
   test::make_measurement_v2(kFormatSingleDifferences, 3, 1.0, &g_in);
   ch(1).sd_cycles[1] = 0.5;  // baseline 2: its slave does not track
   expect(DecodeStatus::ValueOutOfRange, round());
@@ -297,15 +306,7 @@ TEST(MeasurementV2, SingleDifferencesAreFiniteBoundedAndZeroUnlessBothAntennasTr
 
 TEST(MeasurementV2, RawPhaseIsFiniteBoundedAndZeroWhenNotTracking) {
   test::make_measurement_v2(kFormatRawPhase, 3, 1.0, &g_in);
-  ch(0).phase_cycles[3] = kNaN;
-  expect(DecodeStatus::NotFinite, round());
-  ch(0).phase_cycles[3] = kInf;
-  expect(DecodeStatus::NotFinite, round());
-  ch(0).phase_cycles[3] = 1e12;
-  ch(0).phase_cycles[0] = -1e12;
-  expect(DecodeStatus::Accepted, round());
-  ch(0).phase_cycles[3] = 1.0000001e12;
-  expect(DecodeStatus::ValueOutOfRange, round());
+  expect_bounded(&ch(0).phase_cycles[3], &ch(0).phase_cycles[0], 1e12, 1.0000001e12);
   test::make_measurement_v2(kFormatRawPhase, 3, 1.0, &g_in);
   ch(1).phase_cycles[2] = 1.0;  // antenna 2 of channel 1 does not track
   expect(DecodeStatus::ValueOutOfRange, round());

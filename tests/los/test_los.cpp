@@ -2,6 +2,7 @@
 // its rejections, the stereographic projection.
 #include "fsw/core/constants.hpp"
 #include "fsw/los/los.hpp"
+#include "tests/los/los_helpers.hpp"
 
 #include <cmath>
 #include <limits>
@@ -21,19 +22,8 @@ ArrayParams square_array() {
   return p;
 }
 
-// Body LOS at azimuth az and elevation el above the antenna plane.
-Vec3 los_at(double az, double el) {
-  return Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-}
-
-// The geometric single differences of u, with the line biases, in cycles.
-PerBaseline exact_sd(const ArrayParams& p, const Vec3& u) {
-  PerBaseline sd{};
-  for (std::size_t i = 0; i < 3; ++i) {
-    sd[i] = p.baselines_m[i].dot(u) / c::kL1Wavelength + p.line_bias_cycles[i];
-  }
-  return sd;
-}
+using gpsatt::los::test::exact_sd;
+using gpsatt::los::test::los_at;
 
 // File scope, not fixture members: LosGeometry holds 16-byte aligned Eigen
 // matrices on the Cortex-M7, and CppUTest allocates fixtures with its own

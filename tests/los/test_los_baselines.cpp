@@ -4,6 +4,7 @@
 // collinear pair, are refused with their own reason and counter.
 #include "fsw/core/constants.hpp"
 #include "fsw/los/los.hpp"
+#include "tests/los/los_helpers.hpp"
 
 #include <cmath>
 #include <cstring>
@@ -17,17 +18,8 @@ namespace c = gpsatt::constants;
 
 namespace {
 
-Vec3 los_at(double az, double el) {
-  return Vec3(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
-}
-
-PerBaseline exact_sd(const ArrayParams& p, const Vec3& u) {
-  PerBaseline sd{};
-  for (std::size_t i = 0; i < 3; ++i) {
-    sd[i] = p.baselines_m[i].dot(u) / c::kL1Wavelength + p.line_bias_cycles[i];
-  }
-  return sd;
-}
+using gpsatt::los::test::exact_sd;
+using gpsatt::los::test::los_at;
 
 bool same_bits(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;

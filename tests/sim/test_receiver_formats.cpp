@@ -110,22 +110,10 @@ bool sameBits(double a, double b) {
 
 TEST_GROUP(ReceiverFormats){};
 
-TEST(ReceiverFormats, FormatZeroIsTheDefaultAndAnUnknownFormatIsOneLine) {
+TEST(ReceiverFormats, FormatZeroIsTheDefaultAndTheFormatIsWrittenBack) {
   CHECK_EQUAL(0, parseScenario("", "t.toml", ".").receiver_format);
   CHECK_EQUAL(2, scenarioOf(2).receiver_format);
-  try {
-    (void)parseScenario("[receiver]\n\nformat = 3\n", "bad.toml", ".");
-    FAIL("format 3 accepted");
-  } catch (const ScenarioError& e) {
-    STRCMP_EQUAL("bad.toml:3: key 'receiver.format': must be in [0, 2], got 3",
-                 e.line_text().c_str());
-  }
-  try {
-    (void)parseScenario("[receiver]\nformat = \"raw\"\n", "bad.toml", ".");
-    FAIL("a string accepted");
-  } catch (const ScenarioError& e) {
-    STRCMP_EQUAL("bad.toml:2: key 'receiver.format': expected an integer", e.line_text().c_str());
-  }
+  // A bad value is one line (tests/sim/test_scenario.cpp, with the others).
   // Written back with every key, and read again the same.
   const std::string text = formatScenario(scenarioOf(1));
   CHECK(text.find("[receiver]\nformat = 1\n") != std::string::npos);

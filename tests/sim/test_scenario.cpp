@@ -77,6 +77,10 @@ TEST(Scenario, AMalformedScenarioGetsItsClearLine) {
       errorOf("[flight]\ncalibration_mode = \"maybe\"\n").c_str());
   STRCMP_EQUAL("bad.toml:2: key 'multipath.degree': expected an integer",
                errorOf("[multipath]\ndegree = 15.0\n").c_str());
+  STRCMP_EQUAL("bad.toml:3: key 'receiver.format': must be in [0, 2], got 3",
+               errorOf("[receiver]\n\nformat = 3\n").c_str());
+  STRCMP_EQUAL("bad.toml:2: key 'receiver.format': expected an integer",
+               errorOf("[receiver]\nformat = \"raw\"\n").c_str());
   // A syntax error names its line too.
   const std::string syntax = errorOf("[scenario]\nseed = = 1\n");
   CHECK_TRUE(syntax.rfind("bad.toml:2: key '(syntax)': ", 0) == 0);
