@@ -180,6 +180,19 @@ Scenario parseScenario(const std::string& text, const std::string& file,
   fl["hidden_units"] = [&](const toml::node& n, const std::string& k) {
     s.hidden_units = rd.integer(n, k, 1, 80);  // the flight module's capacity (ICD)
   };
+  // Passed to the flight parameter file; its reader checks the flight's ranges.
+  fl["calibrator"] = [&](const toml::node& n, const std::string& k) {
+    s.calibrator = rd.choice(n, k, {"mlp", "rbf"});
+  };
+  fl["rbf_spacing"] = [&](const toml::node& n, const std::string& k) {
+    s.rbf_spacing = rd.number(n, k, 1e-6, 100.0);
+  };
+  fl["rbf_ridge"] = [&](const toml::node& n, const std::string& k) {
+    s.rbf_ridge = rd.number(n, k, 0.0, 1e6);
+  };
+  fl["rbf_cg_iterations"] = [&](const toml::node& n, const std::string& k) {
+    s.rbf_cg_iterations = rd.integer(n, k, 1, 1000000);
+  };
   WorldKeys world;  // [multipath] model and reflectors, [attitude] profile (scenario_world.cpp)
   world.add(schema, s, rd);
 
@@ -304,6 +317,12 @@ std::string formatScenario(const Scenario& s) {
     << "[flight]\n"
     << "calibration_mode = " << str(s.calibration_mode) << "\n"
     << "hidden_units = " << s.hidden_units << "\n"
+    << (s.calibrator.empty() ? "" : "calibrator = " + str(s.calibrator) + "\n")
+    << (s.rbf_spacing > 0.0 ? "rbf_spacing = " + num(s.rbf_spacing) + "\n" : "")
+    << (s.rbf_ridge >= 0.0 ? "rbf_ridge = " + num(s.rbf_ridge) + "\n" : "")
+    << (s.rbf_cg_iterations > 0
+            ? "rbf_cg_iterations = " + std::to_string(s.rbf_cg_iterations) + "\n"
+            : "")
     << formatFaults(s.faults);
   return o.str();
 }

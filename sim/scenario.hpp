@@ -67,6 +67,13 @@ struct Scenario {
   // [flight]
   std::string calibration_mode = "unknown";  // "known" | "unknown"
   std::int64_t hidden_units = 40;
+  // The flight module's calibrator (its parameter file's [calibrator] section,
+  // written by tools/scenario_tool.py params; the simulator does not use them).
+  // Unset (the flight's defaults): calibrator "", the others 0 / -1.
+  std::string calibrator;              // "mlp" | "rbf"
+  double rbf_spacing = 0.0;            // > 0
+  double rbf_ridge = -1.0;             // >= 0
+  std::int64_t rbf_cg_iterations = 0;  // >= 1
   // [[faults]] (sim/faults_spec.hpp, docs/faults.md); none by default
   std::vector<FaultSpec> faults;
 };

@@ -8,7 +8,9 @@ Usage:
   scenario_tool.py epoch FILE             print the scenario epoch "WEEK SECONDS" (start_gps_week/seconds)
 
 params: [array] baselines_m and line_bias_cycles, [calibration] mode and
-hidden_units from the scenario's [flight] calibration_mode and hidden_units;
+hidden_units from the scenario's [flight] calibration_mode and hidden_units,
+and [calibrator] model, rbf_spacing, rbf_ridge, rbf_cg_iterations from its
+[flight] calibrator, rbf_spacing, rbf_ridge, rbf_cg_iterations where given;
 every other key keeps the flight default (config/params/default.toml). The
 scenario's [array] baseline_error_m is NOT passed: the flight module does not
 know the baseline errors. Absent scenario keys take the scenario defaults of
@@ -115,6 +117,27 @@ def params(path, out):
         "hidden_units = %d" % hidden,
         "",
     ]
+    # The calibrator ([flight] calibrator, rbf_*; docs/calibrators.md): only the
+    # keys the scenario gives, as the flight's [calibrator] section (its reader
+    # checks the ranges).
+    cal = []
+    model = fl.get("calibrator")
+    if model is not None:
+        if model not in ("mlp", "rbf"):
+            raise Bad('%s:%d: key \'flight.calibrator\': must be "mlp" or "rbf"'
+                      % (path, line_of(text, "calibrator")))
+        cal.append('model = "%s"' % model)
+    for key in ("rbf_spacing", "rbf_ridge", "rbf_cg_iterations"):
+        if key in fl:
+            v = fl[key]
+            ok = isinstance(v, int) if key == "rbf_cg_iterations" else number(v)
+            if not ok or isinstance(v, bool):
+                raise Bad("%s:%d: key 'flight.%s': must be %s" % (
+                    path, line_of(text, key), key,
+                    "an integer" if key == "rbf_cg_iterations" else "a number"))
+            cal.append("%s = %s" % (key, v if isinstance(v, int) else fmt(v)))
+    if cal:
+        lines += ["[calibrator]"] + cal + [""]
     with open(out, "w") as f:
         f.write("\n".join(lines))
 

@@ -29,6 +29,10 @@ modes::ControllerParams controller_params(const Params& p) {
   c.calibrator.seed = p.network_seed;
   c.calibrator.validation_stride = p.validation_stride;
   c.calibrator.lm = p.lm;
+  c.calibrator.kind = p.calibrator_model;
+  c.calibrator.rbf_spacing = p.rbf_spacing;
+  c.calibrator.rbf_ridge = p.rbf_ridge;
+  c.calibrator.rbf_cg_iterations = p.rbf_cg_iterations;
   return c;
 }
 

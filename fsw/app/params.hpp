@@ -43,6 +43,11 @@ struct Params {
   double outer_attitude_tolerance_rad =
       param::default_of<double>(param::Id::OuterAttitudeTolerance);  // rad
   double outer_loss_tolerance = param::default_of<double>(param::Id::OuterLossTolerance);
+  calib::CalibratorKind calibrator_model =
+      param::default_of<calib::CalibratorKind>(param::Id::CalibratorModel);
+  double rbf_spacing = param::default_of<double>(param::Id::RbfSpacing);  // stereographic
+  double rbf_ridge = param::default_of<double>(param::Id::RbfRidge);
+  std::uint16_t rbf_cg_iterations = param::default_of<std::uint16_t>(param::Id::RbfCgIterations);
 };
 
 // The calibration controller's share of the table, field by field.

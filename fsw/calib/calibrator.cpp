@@ -20,71 +20,39 @@ bool all_finite(const double* p, std::size_t n) {
   return true;
 }
 
+// Mean squared residual over the validation samples (`validation`) or the
+// training ones of the fit, the corrected input being eval(input); -1 when a
+// sample cannot be evaluated or nothing is selected.
+template <class Eval>
+double window_mse(const WindowFit& fit, bool validation, Eval eval) {
+  double sse = 0.0;
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < fit.sample_count() && i < cap::kWindowEntries; ++i) {
+    if (fit.is_validation(i) != validation) {
+      continue;
+    }
+    Vec2 in;
+    Vec2 target;
+    if (fit.pair(i, &in, &target) != Status::Ok) {
+      return -1.0;
+    }
+    const Vec2 out = eval(in);
+    const double rx = out.x() - target.x();
+    const double ry = out.y() - target.y();
+    if (!std::isfinite(rx) || !std::isfinite(ry) || std::fabs(rx) > 1e150 ||
+        std::fabs(ry) > 1e150) {
+      return -1.0;
+    }
+    sse += rx * rx + ry * ry;
+    m += 2;
+  }
+  return m == 0 ? -1.0 : sse / static_cast<double>(m);
+}
+
 }  // namespace
-
-param::Id first_bad_calibrator_param(const CalibratorParams& p) {
-  if (!param::valid(param::Id::HiddenUnits, static_cast<double>(p.hidden_units))) {
-    return param::Id::HiddenUnits;
-  }
-  if (!param::valid_unsigned(param::Id::NetworkSeed, p.seed)) {
-    return param::Id::NetworkSeed;
-  }
-  if (!param::valid(param::Id::ValidationStride, static_cast<double>(p.validation_stride))) {
-    return param::Id::ValidationStride;
-  }
-  return first_bad_lm_setting(p.lm);
-}
-
-Status validate_calibrator_params(const CalibratorParams& p) {
-  return first_bad_calibrator_param(p) == param::Id::None ? Status::Ok : Status::InvalidArgument;
-}
 
 const char* candidate_rejection_name(CandidateRejection r) {
   return hal::enum_name(kCandidateRejectionNames, r);
-}
-
-// ---- WindowFit --------------------------------------------------------------
-
-Status WindowFit::pair(std::size_t i, Vec2* input, Vec2* target) const {
-  if (source_ == nullptr || attitudes_ == nullptr || i >= count_) {
-    return Status::InvalidArgument;
-  }
-  WindowSample s;
-  if (source_->sample(index_[i], &s) != Status::Ok || s.epoch >= cap::kWindowEpochs) {
-    return Status::Rejected;
-  }
-  const double* q = attitudes_->data() + 4 * s.epoch;
-  const Vec3 body = Quat(q[0], q[1], q[2], q[3]) * s.reference;  // A_epoch s
-  if (los::to_stereographic(s.measured, input) != Status::Ok ||
-      los::to_stereographic(body, target) != Status::Ok) {
-    return Status::Rejected;
-  }
-  return Status::Ok;
-}
-
-Status WindowFit::residuals(std::size_t i, const double* params, double* r) const {
-  Vec2 in;
-  Vec2 target;
-  if (pair(i, &in, &target) != Status::Ok) {
-    return Status::NotFinite;
-  }
-  const Vec2 out = Mlp::evaluate(hidden_, params, in);
-  r[0] = out.x() - target.x();
-  r[1] = out.y() - target.y();
-  return Status::Ok;
-}
-
-Status WindowFit::residuals_and_jacobian(std::size_t i, const double* params, double* r,
-                                         double* rows, std::size_t stride) const {
-  Vec2 in;
-  Vec2 target;
-  if (pair(i, &in, &target) != Status::Ok) {
-    return Status::NotFinite;
-  }
-  const Vec2 out = Mlp::evaluate_with_jacobian(hidden_, params, in, rows, rows + stride);
-  r[0] = out.x() - target.x();
-  r[1] = out.y() - target.y();
-  return Status::Ok;
 }
 
 // ---- Calibrator ---------------------------------------------------------------
@@ -97,6 +65,9 @@ Status Calibrator::configure(const CalibratorParams& params) {
   // Both cannot fail: the hidden count was just validated.
   (void)active_.configure(params.hidden_units);
   (void)candidate_.configure(params.hidden_units);
+  // Both cannot fail either: the spacing was validated with its centre count.
+  (void)rbf_active_.configure(params.rbf_spacing);
+  (void)rbf_candidate_.configure(params.rbf_spacing);
   has_active_ = false;
   training_ = false;
   clear_epoch_attitudes();
@@ -211,6 +182,21 @@ Status Calibrator::begin_training(const WindowSource* source, bool warm_start) {
     (void)reject(CandidateRejection::NoSamples);  // the report carries it
     return Status::Rejected;
   }
+  if (params_.kind == CalibratorKind::Rbf) {
+    // Conjugate gradients from zero in every training (warm_start unused).
+    report_.identity_validation_mse = network_validation_mse(nullptr);
+    if (cg_.start(&fit_, &rbf_candidate_, params_.rbf_ridge, params_.rbf_cg_iterations) !=
+        Status::Ok) {
+      report_.solver_state = cg_.state();
+      (void)reject(CandidateRejection::SolverFailed);  // the report carries it
+      return Status::Rejected;
+    }
+    report_.solver_state = cg_.state();
+    report_.training_mse = rbf_mse(nullptr, false);  // the identity's, CG starts there
+    report_.validation_mse = report_.identity_validation_mse;
+    training_ = true;
+    return Status::Ok;
+  }
   if (warm_start && has_active_) {
     candidate_ = active_;
   } else {
@@ -236,6 +222,15 @@ TrainingProgress Calibrator::train(std::size_t budget) {
   }
   if (fit_.source_->size() != source_size_) {
     return reject(CandidateRejection::SourceChanged);
+  }
+  if (params_.kind == CalibratorKind::Rbf) {
+    const LmState cg_state = cg_.step(&fit_, &rbf_candidate_, budget);
+    report_.solver_state = cg_state;
+    report_.iterations = cg_.iterations();
+    if (cg_state == LmState::Running) {
+      return TrainingProgress::Running;
+    }
+    return finish_rbf_training();
   }
   const LmState state = solver_.step(budget);
   report_.solver_state = state;
@@ -276,6 +271,40 @@ TrainingProgress Calibrator::finish_training() {
     return reject(CandidateRejection::NoImprovement);
   }
   active_ = candidate_;
+  return accept(candidate_mse);
+}
+
+// The same gate for the radial-basis candidate: its validation mse (training
+// mse when nothing is held out) strictly below the identity's and the active
+// model's on the same samples.
+TrainingProgress Calibrator::finish_rbf_training() {
+  if (cg_.state() == LmState::NotFinite) {
+    return reject(CandidateRejection::SolverFailed);
+  }
+  if (!rbf_candidate_.finite()) {
+    return reject(CandidateRejection::NotFinite);
+  }
+  const bool held_out = report_.validation_samples > 0;
+  report_.training_mse = rbf_mse(&rbf_candidate_, false);
+  report_.validation_mse = held_out ? rbf_mse(&rbf_candidate_, true) : report_.training_mse;
+  const double candidate_mse = report_.validation_mse;
+  const double identity_mse = report_.identity_validation_mse;
+  if (!(candidate_mse >= 0.0) || !(identity_mse >= 0.0)) {
+    return reject(CandidateRejection::NotFinite);
+  }
+  bool better = candidate_mse < identity_mse;
+  if (better && has_active_) {
+    const double active_mse = rbf_mse(&rbf_active_, held_out);
+    better = active_mse < 0.0 || candidate_mse < active_mse;
+  }
+  if (!better) {
+    return reject(CandidateRejection::NoImprovement);
+  }
+  rbf_active_ = rbf_candidate_;
+  return accept(candidate_mse);
+}
+
+TrainingProgress Calibrator::accept(double candidate_mse) {
   has_active_ = true;
   training_ = false;
   report_.active = true;
@@ -302,29 +331,16 @@ void Calibrator::abort_training() {
 // when nothing is held out) of a network, or of the identity when `net` is
 // null; -1 when a sample cannot be evaluated.
 double Calibrator::network_validation_mse(const Mlp* net) const {
-  const bool use_validation = report_.validation_samples > 0;
-  double sse = 0.0;
-  std::size_t m = 0;
-  for (std::size_t i = 0; i < fit_.count_ && i < cap::kWindowEntries; ++i) {
-    if (fit_.is_validation(i) != use_validation) {
-      continue;
-    }
-    Vec2 in;
-    Vec2 target;
-    if (fit_.pair(i, &in, &target) != Status::Ok) {
-      return -1.0;
-    }
-    const Vec2 out = (net == nullptr) ? in : net->evaluate(in);
-    const double rx = out.x() - target.x();
-    const double ry = out.y() - target.y();
-    if (!std::isfinite(rx) || !std::isfinite(ry) || std::fabs(rx) > 1e150 ||
-        std::fabs(ry) > 1e150) {
-      return -1.0;
-    }
-    sse += rx * rx + ry * ry;
-    m += 2;
-  }
-  return m == 0 ? -1.0 : sse / static_cast<double>(m);
+  return window_mse(fit_, report_.validation_samples > 0,
+                    [net](const Vec2& in) { return net == nullptr ? in : net->evaluate(in); });
+}
+
+// The same for a radial-basis model (the identity when null) over the
+// validation or the training samples.
+double Calibrator::rbf_mse(const Rbf* model, bool validation) const {
+  return window_mse(fit_, validation, [model](const Vec2& in) {
+    return model == nullptr ? in : model->evaluate(in);
+  });
 }
 
 Status Calibrator::correct(const Vec3& measured, Vec3* corrected) {
@@ -338,7 +354,9 @@ Status Calibrator::correct(const Vec3& measured, Vec3* corrected) {
   if (!has_active_) {
     return Status::Ok;  // the identity
   }
-  *corrected = los::from_stereographic(active_.evaluate(xy));
+  const Vec2 out =
+      params_.kind == CalibratorKind::Rbf ? rbf_active_.evaluate(xy) : active_.evaluate(xy);
+  *corrected = los::from_stereographic(out);
   ++report_.corrections;
   return Status::Ok;
 }

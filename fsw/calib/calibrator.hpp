@@ -19,6 +19,7 @@
 #include "hal/enum_names.hpp"
 #include "fsw/calib/levenberg_marquardt.hpp"
 #include "fsw/calib/mlp.hpp"
+#include "fsw/calib/rbf.hpp"
 #include "fsw/core/capacities.hpp"
 #include "fsw/core/status.hpp"
 #include "fsw/core/types.hpp"
@@ -52,6 +53,13 @@ class WindowSource {
   ~WindowSource() = default;
 };
 
+// Which model the calibrator trains and applies: the parameter table's
+// calibrator.model choices.
+enum class CalibratorKind : std::uint8_t {
+  Mlp = 0,  // the 2-H-2 tanh network trained by Levenberg-Marquardt (the default)
+  Rbf = 1,  // Gaussian radial basis functions trained by conjugate gradients (rbf.hpp)
+};
+
 // Defaults and ranges: the parameter table (fsw/core/param_table.hpp).
 struct CalibratorParams {
   std::size_t hidden_units = param::default_of<std::size_t>(param::Id::HiddenUnits);
@@ -59,6 +67,10 @@ struct CalibratorParams {
   // Every k-th usable sample held out; 0 none, never 1.
   std::size_t validation_stride = param::default_of<std::size_t>(param::Id::ValidationStride);
   LmSettings lm{};  // the solver's damping and stopping rules
+  CalibratorKind kind = param::default_of<CalibratorKind>(param::Id::CalibratorModel);
+  double rbf_spacing = param::default_of<double>(param::Id::RbfSpacing);  // stereographic units
+  double rbf_ridge = param::default_of<double>(param::Id::RbfRidge);      // relative to trace / K
+  std::size_t rbf_cg_iterations = param::default_of<std::size_t>(param::Id::RbfCgIterations);
 };
 
 // Pure: the first field out of its parameter-table range (param::Id::None:
@@ -75,6 +87,10 @@ constexpr CalibratorParams zero_calibrator_params() {
   p.seed = 0;
   p.validation_stride = 0;
   p.lm = kZeroLmSettings;
+  p.kind = CalibratorKind::Mlp;
+  p.rbf_spacing = 0.0;
+  p.rbf_ridge = 0.0;
+  p.rbf_cg_iterations = 0;
   return p;
 }
 
@@ -185,8 +201,9 @@ class Calibrator {
   // cannot start. The active network is untouched either way.
   Status begin_training(const WindowSource* source, bool warm_start);
 
-  // At most `budget` LM iterations; when the solver ends, validates the
-  // candidate and swaps it in if it passes.
+  // At most `budget` LM iterations (CG iterations with CalibratorKind::Rbf);
+  // when the solver ends, validates the candidate and swaps it in if it
+  // passes.
   TrainingProgress train(std::size_t budget);
 
   // Drops the training under way (the active network stays).
@@ -198,7 +215,11 @@ class Calibrator {
   // *corrected = measured) for an input without a stereographic image.
   Status correct(const Vec3& measured, Vec3* corrected);
 
+  CalibratorKind kind() const { return params_.kind; }
   const Mlp& active() const { return active_; }
+  const Rbf& active_rbf() const { return rbf_active_; }
+  const Rbf& candidate_rbf() const { return rbf_candidate_; }
+  const RbfCg& cg() const { return cg_; }
   const Mlp& candidate() const { return candidate_; }
   const Solver& solver() const { return solver_; }
   const WindowFit& fit() const { return fit_; }
@@ -208,7 +229,10 @@ class Calibrator {
   Status build_index(const WindowSource* source);
   Vec3 rotate(std::size_t epoch, const Vec3& s) const;
   double network_validation_mse(const Mlp* net) const;
+  double rbf_mse(const Rbf* model, bool validation) const;
   TrainingProgress finish_training();
+  TrainingProgress finish_rbf_training();
+  TrainingProgress accept(double candidate_mse);
   TrainingProgress reject(CandidateRejection why);
 
   // Every member starts at zero, so that a static Calibrator lives in .bss
@@ -224,6 +248,9 @@ class Calibrator {
   std::array<bool, cap::kWindowEpochs> attitude_set_{};
   WindowFit fit_{};
   Solver solver_{};
+  Rbf rbf_active_{};
+  Rbf rbf_candidate_{};
+  RbfCg cg_{};
   CalibratorReport report_{};
 };
 

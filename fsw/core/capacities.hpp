@@ -26,4 +26,11 @@ constexpr std::size_t kMaxMlpParameters =
 
 static_assert(kMaxMlpParameters == 402, "a 2-80-2 network has 402 parameters");
 
+// Radial-basis calibrator (fsw/calib/rbf.hpp): Gaussian centres on a square
+// lattice of the stereographic plane, at most kMaxRbfCentres (the finest
+// spacing of the parameter table, 0.1, gives 845), the lattice at most
+// kMaxRbfHalf steps from the origin along each axis (17 at 0.1).
+constexpr std::size_t kMaxRbfCentres = 1024;
+constexpr std::size_t kMaxRbfHalf = 24;
+
 }  // namespace gpsatt::cap

@@ -56,6 +56,10 @@ enum class Id : std::uint8_t {
   LmGradientMin,           // lm.gradient_min
   LmMaxIterations,         // lm.max_iterations
   LmMaxValidationFails,    // lm.max_validation_fails
+  CalibratorModel,         // calibrator.model
+  RbfSpacing,              // calibrator.rbf_spacing
+  RbfRidge,                // calibrator.rbf_ridge
+  RbfCgIterations,         // calibrator.rbf_cg_iterations
 };
 
 enum class Kind : std::uint8_t {
@@ -122,7 +126,7 @@ inline constexpr Row kTable[] = {
   {Id::ValidationStride, "calibration", "validation_stride", "", Kind::Integer, 2.0, false, 100.0, false, true, 5.0,
    {}, "every k-th usable sample held out for validation; 0: none"},
   {Id::LmIterationsPerFrame, "calibration", "lm_iterations_per_frame", "", Kind::Integer, 1.0, false, 1000.0, false,
-   false, 50.0, {}, "Levenberg-Marquardt iterations in one 300 s frame (bounded work)"},
+   false, 50.0, {}, "Levenberg-Marquardt iterations (conjugate-gradient ones with calibrator.model = rbf) in one 300 s frame (bounded work)"},
   {Id::MaxOuterIterations, "calibration", "max_outer_iterations", "", Kind::Integer, 1.0, false, 100.0, false, false,
    3.0, {}, "unknown mode: attitude / training loops"},
   {Id::OuterAttitudeTolerance, "calibration", "outer_attitude_tolerance_rad", "rad", Kind::Real, 0.0, false, 0.1,
@@ -149,6 +153,19 @@ inline constexpr Row kTable[] = {
    "accepted steps in one training"},
   {Id::LmMaxValidationFails, "lm", "max_validation_fails", "", Kind::Integer, 1.0, false, 1000.0, false, false,
    300.0, {}, "consecutive validation-loss rises before stopping (trainlm's max_fail); the best weights are kept"},
+  {Id::CalibratorModel, "calibrator", "model", "", Kind::Choice, 0.0, false, 1.0, false, false, 0.0, {"mlp", "rbf"},
+   "the calibrator: mlp, the 2-N-2 tanh network trained by Levenberg-Marquardt (the thesis's); rbf, Gaussian "
+   "radial basis functions trained by conjugate gradients (docs/calibrators.md)"},
+  // The finest spacing keeps the lattice within cap::kMaxRbfCentres (845 centres at 0.1).
+  {Id::RbfSpacing, "calibrator", "rbf_spacing", "stereographic", Kind::Real, 0.1, false, 1.0, false, false, 0.1, {},
+   "lattice spacing and kernel width of the radial basis functions (model rbf) in the stereographic plane "
+   "(0.1: 845 centres)"},
+  {Id::RbfRidge, "calibrator", "rbf_ridge", "relative", Kind::Real, 0.0, false, 1.0, false, false, 0.01, {},
+   "ridge of the radial basis fit (model rbf): times trace(F^T F) / centres, added to the normal equations' "
+   "diagonal"},
+  {Id::RbfCgIterations, "calibrator", "rbf_cg_iterations", "", Kind::Integer, 1.0, false, 2000.0, false, false,
+   200.0, {}, "conjugate-gradient iterations of one radial basis training (model rbf; from zero; "
+   "calibration.lm_iterations_per_frame of them a frame)"},
 };
 // clang-format on
 

@@ -262,7 +262,8 @@ void CalibrationController::train(FrameOutcome* out) {
   const calib::CalibratorReport& r = calibrator_.report();
   report_.loss = r.training_mse;
   report_.validation_loss = r.validation_mse;
-  report_.mu = calibrator_.solver().mu();
+  report_.mu =
+      params_.calibrator.kind == calib::CalibratorKind::Mlp ? calibrator_.solver().mu() : 0.0;
   report_.lm_iterations = static_cast<std::uint32_t>(lm_base_ + r.iterations);
   if (p == calib::TrainingProgress::Running || p == calib::TrainingProgress::Idle) {
     return;

@@ -212,4 +212,12 @@ TEST(ParamDocs, ChoicesAreTheEnumCodes) {
   const ah::ParamsFileResult bad = load(rule, "\"gauss\"", &p);
   CHECK_FALSE(bad.ok);
   CHECK(bad.error.find("\"trainlm\" or \"nielsen\"") != std::string::npos);
+  const Row& model = gpsatt::param::row(Id::CalibratorModel);
+  CHECK_TRUE(load(model, "\"rbf\"", &p).ok);
+  CHECK(p.calibrator_model == gpsatt::calib::CalibratorKind::Rbf);
+  CHECK_TRUE(load(model, "\"mlp\"", &p).ok);
+  CHECK(p.calibrator_model == gpsatt::calib::CalibratorKind::Mlp);
+  const ah::ParamsFileResult no_model = load(model, "\"grid\"", &p);
+  CHECK_FALSE(no_model.ok);
+  CHECK(no_model.error.find("'calibrator.model'") != std::string::npos);
 }

@@ -103,6 +103,18 @@ TEST(Params, RejectsEachOutOfRangeField) {
   p = Params{};
   p.outer_loss_tolerance = 2.0;
   CHECK(check(p) == Id::OuterLossTolerance);
+  p = Params{};
+  p.calibrator_model = static_cast<gpsatt::calib::CalibratorKind>(2);
+  CHECK(check(p) == Id::CalibratorModel);
+  p = Params{};
+  p.rbf_spacing = 0.09;  // finer than the centre capacity allows
+  CHECK(check(p) == Id::RbfSpacing);
+  p = Params{};
+  p.rbf_ridge = -1e-6;
+  CHECK(check(p) == Id::RbfRidge);
+  p = Params{};
+  p.rbf_cg_iterations = 0;
+  CHECK(check(p) == Id::RbfCgIterations);
 }
 
 TEST(Params, NullFieldPointerIsAllowed) {

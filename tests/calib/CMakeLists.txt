@@ -4,7 +4,8 @@ gpsatt_add_test(calib SOURCES
   test_packed_cholesky.cpp
   test_levenberg_marquardt.cpp
   test_mlp_training.cpp
-  test_calibrator.cpp)
+  test_calibrator.cpp
+  test_rbf.cpp)
 # The refusal and stop-rule paths in their own executable: each test program
 # holds its solvers and calibrators statically, and the two together do not
 # fit the Cortex-M7 test image's 4 MiB of RAM (docs/testing.md).

@@ -356,3 +356,106 @@ TEST(Calibrator, AbortDropsTheCandidateAndCountsIt) {
   CHECK(g_calibrator.report().last_rejection == CandidateRejection::Aborted);
   CHECK(g_calibrator.train(1) == TrainingProgress::Idle);
 }
+
+// ---- the radial-basis option (calibrator.model = rbf) ----------------------------
+
+namespace {
+
+CalibratorParams rbf_params() {
+  CalibratorParams p = small_params();
+  p.kind = gpsatt::calib::CalibratorKind::Rbf;
+  p.rbf_spacing = 0.25;  // 161 centres
+  p.rbf_ridge = 1e-4;
+  p.rbf_cg_iterations = 60;
+  return p;
+}
+
+}  // namespace
+
+TEST(Calibrator, TheDefaultModelIsTheNetwork) {
+  CHECK(CalibratorParams{}.kind == gpsatt::calib::CalibratorKind::Mlp);
+}
+
+TEST(Calibrator, RefusesRadialBasisParametersOutOfRange) {
+  using gpsatt::param::Id;
+  CalibratorParams p = rbf_params();
+  CHECK(first_bad_calibrator_param(p) == Id::None);
+  p.rbf_spacing = 0.05;  // beyond the centre capacity
+  CHECK(first_bad_calibrator_param(p) == Id::RbfSpacing);
+  CHECK(g_calibrator.configure(p) == Status::InvalidArgument);
+  p = rbf_params();
+  p.rbf_spacing = std::numeric_limits<double>::quiet_NaN();
+  CHECK(first_bad_calibrator_param(p) == Id::RbfSpacing);
+  p = rbf_params();
+  p.rbf_ridge = -1e-3;
+  CHECK(first_bad_calibrator_param(p) == Id::RbfRidge);
+  p = rbf_params();
+  p.rbf_cg_iterations = 0;
+  CHECK(first_bad_calibrator_param(p) == Id::RbfCgIterations);
+  p = rbf_params();
+  p.kind = static_cast<gpsatt::calib::CalibratorKind>(2);
+  CHECK(first_bad_calibrator_param(p) == Id::CalibratorModel);
+}
+
+TEST(Calibrator, RadialBasisTrainingInBoundedSlicesRemovesMostOfTheDistortion) {
+  CHECK(g_calibrator.configure(rbf_params()) == Status::Ok);
+  set_all_attitudes(&g_calibrator);
+  const double before = mean_error(&g_calibrator, g_window, true);  // identity yet
+  CHECK(g_calibrator.begin_training(&g_window, false) == Status::Ok);
+  std::size_t calls = 0;
+  std::size_t most = 0;
+  CHECK(train_to_end(&g_calibrator, 7, &calls, &most) == TrainingProgress::Accepted);
+  const auto& rep = g_calibrator.report();
+  CHECK_TRUE(rep.active);
+  UNSIGNED_LONGS_EQUAL(60, rep.iterations);
+  UNSIGNED_LONGS_EQUAL(7, most);   // no call did more than its budget
+  UNSIGNED_LONGS_EQUAL(9, calls);  // 8 x 7 + 4
+  UNSIGNED_LONGS_EQUAL(kSamples / 5, rep.validation_samples);
+  CHECK(rep.solver_state == gpsatt::calib::LmState::IterationLimit);
+  CHECK(rep.validation_mse < rep.identity_validation_mse);
+  const double after = mean_error(&g_calibrator, g_window, true);
+  // Measured on the host: the mean LOS error falls from 11.2 to 0.048
+  // arc-minutes (a factor 230, in 60 CG iterations); asserted at a factor 50.
+  CHECK(after < 0.02 * before);
+}
+
+TEST(Calibrator, ARadialBasisCandidateNoBetterThanTheActiveOneDoesNotReplaceIt) {
+  CHECK(g_calibrator.configure(rbf_params()) == Status::Ok);
+  set_all_attitudes(&g_calibrator);
+  CHECK(g_calibrator.begin_training(&g_window, false) == Status::Ok);
+  std::size_t calls = 0;
+  CHECK(train_to_end(&g_calibrator, 100, &calls) == TrainingProgress::Accepted);
+  const Vec3 u = g_window.raw(11).measured;
+  Vec3 first;
+  CHECK(g_calibrator.correct(u, &first) == Status::Ok);
+  CHECK((first - u).norm() > 1e-4);
+  // The same training again (from zero, the same samples) gives the same
+  // candidate: not strictly better than the active one, so refused.
+  CHECK(g_calibrator.begin_training(&g_window, true) == Status::Ok);
+  CHECK(train_to_end(&g_calibrator, 100, &calls) == TrainingProgress::Rejected);
+  CHECK(g_calibrator.report().last_rejection == CandidateRejection::NoImprovement);
+  UNSIGNED_LONGS_EQUAL(1, g_calibrator.report().candidates_accepted);
+  Vec3 again;
+  CHECK(g_calibrator.correct(u, &again) == Status::Ok);
+  DOUBLES_EQUAL(0.0, (again - first).norm(), 0.0);
+}
+
+TEST(Calibrator, ARadialBasisTrainingOnAWindowGoneNonFiniteFailsAndKeepsTheIdentity) {
+  CHECK(g_calibrator.configure(rbf_params()) == Status::Ok);
+  set_all_attitudes(&g_calibrator);
+  CHECK(g_calibrator.begin_training(&g_window, false) == Status::Ok);
+  CHECK(g_calibrator.train(3) == TrainingProgress::Running);
+  g_window.poisoned_ = true;
+  CHECK(g_calibrator.train(3) == TrainingProgress::Rejected);
+  CHECK(g_calibrator.report().last_rejection == CandidateRejection::SolverFailed);
+  CHECK_FALSE(g_calibrator.report().active);
+  g_window.poisoned_ = false;
+  const Vec3 u = g_window.raw(3).measured;
+  Vec3 out;
+  CHECK(g_calibrator.correct(u, &out) == Status::Ok);
+  DOUBLES_EQUAL(0.0, (out - u).norm(), 0.0);
+  // A non-finite LOS to correct is refused and counted.
+  CHECK(g_calibrator.correct(Vec3(std::numeric_limits<double>::quiet_NaN(), 0.0, 1.0), &out) ==
+        Status::InvalidArgument);
+  UNSIGNED_LONGS_EQUAL(1, g_calibrator.report().correction_rejects);
+}

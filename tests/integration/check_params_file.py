@@ -50,6 +50,9 @@ BAD = [
     ("not_a_table", "limits = 3\n", "limits", "table"),
     ("range_reader_hidden_units", "[calibration]\nhidden_units = 81\n", "calibration.hidden_units", "1..80"),
     ("range_reader_min_channels", "[limits]\nmin_channels = 1\n", "limits.min_channels", "2..12"),
+    ("range_reader_rbf_spacing", "[calibrator]\nmodel = \"rbf\"\nrbf_spacing = 0.05\n", "calibrator.rbf_spacing",
+     "0.1..1"),
+    ("wrong_type_model", "[calibrator]\nmodel = \"grid\"\n", "calibrator.model", "mlp"),
     ("range_validator_los_sigma", "[limits]\nlos_sigma_rad = 1.0\n", "limits.los_sigma_rad", "out of range"),
     ("range_validator_baselines",
      "[array]\nbaselines_m = [[1.0, 0.0, 0.5], [0.0, 1.0, 0.0], [1.0, 1.0, 0.0]]\n",
@@ -78,7 +81,7 @@ def main():
     check(gen.returncode == 0 and gen.stdout == open(a.default).read(),
           "default.toml is not what gpsatt-fsw --param-table toml prints (exit %d)" % gen.returncode)
     doc = tomllib.load(open(a.default, "rb"))
-    check(set(doc.keys()) == {"array", "limits", "calibration", "lm"},
+    check(set(doc.keys()) == {"array", "limits", "calibration", "lm", "calibrator"},
           "default.toml sections %s" % sorted(doc.keys()))
     p, _ = run_fsw(a.fsw, a.default, a.work, "default")
     check(p.returncode == 0, "default.toml refused (exit %d): %s" % (p.returncode, p.stderr.strip()))

@@ -406,3 +406,35 @@ TEST(CalibrationController, KnownModeRetrainingThatCannotBeatTheActiveNetworkCol
   CHECK_TRUE(g_ctl.calibrator().report().active);
   UNSIGNED_LONGS_EQUAL(1, g_ctl.machine().counters().trainings_failed);
 }
+
+TEST(CalibrationController, TheRadialBasisOptionCalibratesInBothModesInBoundedFrames) {
+  for (const CalibrationMode mode : {CalibrationMode::Known, CalibrationMode::Unknown}) {
+    ControllerParams p = small_params(mode);
+    p.calibrator.kind = calib::CalibratorKind::Rbf;
+    p.calibrator.rbf_spacing = 0.4;  // 69 centres: a small test
+    p.calibrator.rbf_ridge = 1e-4;
+    p.calibrator.rbf_cg_iterations = 40;
+    p.lm_iterations_per_frame = 15;  // 3 frames a training
+    CHECK(g_ctl.configure(p) == Status::Ok);
+    const double amp = 10.0 * kArcmin;
+    (void)run_frames(amp, Vec3::Zero(), mode == CalibrationMode::Known, 80);
+    CHECK(g_ctl.mode() == Mode::Correct);
+    CHECK_TRUE(g_ctl.active());
+    CHECK_FALSE(g_ctl.identity_accepted());
+    CHECK(g_ctl.calibrator().report().active);
+    const ControllerReport& r = g_ctl.report();
+    CHECK(r.outer_iteration >= 1);
+    // Every training runs its 40 CG iterations, 15 a frame.
+    UNSIGNED_LONGS_EQUAL(0, r.lm_iterations % 40);
+    CHECK(r.lm_iterations >= 40);
+    CHECK(r.frames_training >= 3 * r.lm_iterations / 40);
+    DOUBLES_EQUAL(0.0, r.mu, 0.0);  // no LM damping to report
+    const double before = mean_error(amp, Vec3::Zero(), false);
+    const double after = mean_error(amp, Vec3::Zero(), true);
+    // Measured on the host: 8.24 -> 0.034 arc-minutes known, 8.24 -> 4.60
+    // unknown (against the truth: the part the epoch attitudes absorb stays).
+    // Measured on the host: 8.24 -> 0.038 arc-minutes known, 8.24 -> 4.54
+    // unknown (against the truth: the part the epoch attitudes absorb stays).
+    CHECK(after < (mode == CalibrationMode::Known ? 0.02 : 0.7) * before);
+  }
+}

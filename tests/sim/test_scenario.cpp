@@ -97,3 +97,25 @@ TEST(Scenario, TheWrittenScenarioReadsBackToTheSameValues) {
   DOUBLES_EQUAL(60.0, t.step_s, 0.0);
   DOUBLES_EQUAL(0.1, t.misalignment_deg[0], 0.0);
 }
+
+TEST(Scenario, TheFlightCalibratorKeysAreKeptForTheParameterFileAndWrittenBack) {
+  // Unset: nothing of them is written (the flight's defaults apply).
+  const Scenario none = parseScenario("", "a.toml", ".");
+  CHECK_TRUE(none.calibrator.empty());
+  CHECK_TRUE(formatScenario(none).find("calibrator") == std::string::npos);
+  CHECK_TRUE(formatScenario(none).find("rbf_") == std::string::npos);
+  const Scenario s = parseScenario(
+      "[flight]\ncalibrator = \"rbf\"\nrbf_spacing = 0.2\nrbf_ridge = 0.0\nrbf_cg_iterations = "
+      "50\n",
+      "a.toml", ".");
+  STRCMP_EQUAL("rbf", s.calibrator.c_str());
+  DOUBLES_EQUAL(0.2, s.rbf_spacing, 0.0);
+  DOUBLES_EQUAL(0.0, s.rbf_ridge, 0.0);
+  LONGS_EQUAL(50, s.rbf_cg_iterations);
+  const Scenario t = parseScenario(formatScenario(s), "b.toml", ".");
+  STRCMP_EQUAL(formatScenario(s).c_str(), formatScenario(t).c_str());
+  STRCMP_EQUAL("rbf", t.calibrator.c_str());
+  LONGS_EQUAL(50, t.rbf_cg_iterations);
+  STRCMP_EQUAL("bad.toml:2: key 'flight.calibrator': must be one of \"mlp\", \"rbf\", got \"grid\"",
+               errorOf("[flight]\ncalibrator = \"grid\"\n").c_str());
+}

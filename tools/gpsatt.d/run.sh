@@ -14,7 +14,9 @@ SUITE_CASES=(thesis-known thesis-unknown misalign-x-known misalign-y-known misal
              misalign-x-unknown misalign-y-unknown misalign-z-unknown
              thesis-known-h80 thesis-unknown-h80    # the 80-unit network, same sky
              reflector-known reflector-unknown      # the reflector world (issue 12)
-             thesis-known-nadir thesis-unknown-nadir)   # the thesis flown nadir-pointing
+             thesis-known-nadir thesis-unknown-nadir    # the thesis flown nadir-pointing
+             reflector-known-rbf reflector-unknown-rbf  # the radial-basis calibrator (issue 12 item 5)
+             thesis-known-rbf thesis-unknown-rbf)
 # The multipath cases: a twin with multipath removed (same seeds).
 SUITE_TWINS=(thesis-known thesis-unknown reflector-known reflector-unknown
              thesis-known-nadir thesis-unknown-nadir)
@@ -263,6 +265,7 @@ cmd_suite() {
     run_one "config/scenarios/$c.toml" "$s/$c" || failed=1
     case "$c" in
       *-h80) args+=("$s/$c:$s/${c%-h80}-nomp") ;;  # same seeds: the thesis case's twin is its floor
+      *-rbf) args+=("$s/$c:$s/${c%-rbf}-nomp") ;;  # the same
       *) args+=("$s/$c") ;;
     esac
   done

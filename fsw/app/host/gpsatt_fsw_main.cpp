@@ -105,6 +105,28 @@ std::string dump_calibration(const std::string& dir, const FlightModule& m) {
   if (!set) {
     return set_path + ": " + std::strerror(errno != 0 ? errno : EIO);
   }
+  if (c.kind() == gpsatt::calib::CalibratorKind::Rbf) {
+    const std::string r_path = dir + "/rbf.csv";
+    std::ofstream r(r_path);
+    if (!r) {
+      return r_path + ": " + std::strerror(errno != 0 ? errno : EIO);
+    }
+    r.precision(17);
+    const gpsatt::calib::Rbf& rbf = c.active_rbf();
+    r << "# radial basis functions (fsw/calib/rbf.hpp): Gaussians of width " << rbf.spacing()
+      << " on the stereographic lattice of that spacing; out = p + sum c_k phi_k(p)\n"
+      << "k,centre_x,centre_y,c_x,c_y\n";
+    for (std::size_t k = 0; k < rbf.size(); ++k) {
+      const gpsatt::Vec2 z = rbf.centre(k);
+      r << k << ',' << z.x() << ',' << z.y() << ',' << rbf.coefficients()[2 * k] << ','
+        << rbf.coefficients()[2 * k + 1] << '\n';
+    }
+    r.close();
+    if (!r) {
+      return r_path + ": " + std::strerror(errno != 0 ? errno : EIO);
+    }
+    return "";
+  }
   const std::string w_path = dir + "/weights.csv";
   std::ofstream w(w_path);
   if (!w) {

@@ -108,6 +108,18 @@ bool set_value(Params* p, Id id, double v) {
     case Id::LmMaxValidationFails:
       lm.max_validation_fails = static_cast<std::size_t>(v);
       return true;
+    case Id::CalibratorModel:
+      p->calibrator_model = static_cast<calib::CalibratorKind>(v);
+      return true;
+    case Id::RbfSpacing:
+      p->rbf_spacing = v;
+      return true;
+    case Id::RbfRidge:
+      p->rbf_ridge = v;
+      return true;
+    case Id::RbfCgIterations:
+      p->rbf_cg_iterations = static_cast<std::uint16_t>(v);
+      return true;
     case Id::None:
     case Id::Baselines:
     case Id::LineBias:
@@ -232,88 +244,6 @@ std::string param_name(Id id) {
   }
   const Row& r = param::row(id);
   return std::string(r.section) + "." + r.key;
-}
-
-bool param_value(const Params& p, Id id, double* out) {
-  const calib::LmSettings& lm = p.lm;
-  switch (id) {
-    case Id::LineBias:
-      *out = p.array.line_bias_cycles[0];
-      return true;
-    case Id::EphemerisMaxAge:
-      *out = p.ephemeris_max_age_s;
-      return true;
-    case Id::NavigationMaxAge:
-      *out = p.navigation_max_age_s;
-      return true;
-    case Id::LosSigma:
-      *out = p.los_sigma_rad;
-      return true;
-    case Id::MinChannels:
-      *out = p.min_channels;
-      return true;
-    case Id::CalibrationMode:
-      *out = static_cast<double>(p.calibration_mode);
-      return true;
-    case Id::HiddenUnits:
-      *out = p.hidden_units;
-      return true;
-    case Id::NetworkSeed:
-      *out = static_cast<double>(p.network_seed);
-      return true;
-    case Id::WindowEpochs:
-      *out = p.window_epochs;
-      return true;
-    case Id::ValidationStride:
-      *out = p.validation_stride;
-      return true;
-    case Id::LmIterationsPerFrame:
-      *out = p.lm_iterations_per_frame;
-      return true;
-    case Id::MaxOuterIterations:
-      *out = p.max_outer_iterations;
-      return true;
-    case Id::OuterAttitudeTolerance:
-      *out = p.outer_attitude_tolerance_rad;
-      return true;
-    case Id::OuterLossTolerance:
-      *out = p.outer_loss_tolerance;
-      return true;
-    case Id::LmRule:
-      *out = static_cast<double>(lm.rule);
-      return true;
-    case Id::LmMuInitial:
-      *out = lm.mu_initial;
-      return true;
-    case Id::LmMuDecrease:
-      *out = lm.mu_decrease;
-      return true;
-    case Id::LmMuIncrease:
-      *out = lm.mu_increase;
-      return true;
-    case Id::LmMuMin:
-      *out = lm.mu_min;
-      return true;
-    case Id::LmMuMax:
-      *out = lm.mu_max;
-      return true;
-    case Id::LmLossGoal:
-      *out = lm.loss_goal;
-      return true;
-    case Id::LmGradientMin:
-      *out = lm.gradient_min;
-      return true;
-    case Id::LmMaxIterations:
-      *out = static_cast<double>(lm.max_iterations);
-      return true;
-    case Id::LmMaxValidationFails:
-      *out = static_cast<double>(lm.max_validation_fails);
-      return true;
-    case Id::None:
-    case Id::Baselines:
-      return false;
-  }
-  return false;
 }
 
 ParamsFileResult load_params_file(const std::string& path, Params* params) {
