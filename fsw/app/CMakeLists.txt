@@ -48,4 +48,9 @@ if(GPSATT_HOST_PROGRAMS)
   add_executable(gpsatt-fsw host/gpsatt_fsw_main.cpp)
   gpsatt_host_code(gpsatt-fsw)
   target_link_libraries(gpsatt-fsw PRIVATE gpsatt_fsw_host gpsatt_hal_host)
+  # The flight trainer on a dumped calibration set, timed: tools/gpsatt bench
+  # (docs/performance.md).
+  add_executable(gpsatt-bench host/gpsatt_bench_main.cpp)
+  gpsatt_host_code(gpsatt-bench)
+  target_link_libraries(gpsatt-bench PRIVATE gpsatt_fsw)
 endif()

@@ -34,3 +34,13 @@ endif()
 # known answers (a degree-2 harmonic field, a piecewise-constant grid field, Wahba, the gauge).
 add_test(NAME calibrators_unit COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_calibrators.py)
 set_tests_properties(calibrators_unit PROPERTIES LABELS "host")
+
+# tools/gpsatt bench's halves (docs/performance.md) on a small synthetic set: the figures'
+# consistency, not their speed.
+if(GPSATT_HOST_PROGRAMS AND TARGET gpsatt-bench)
+  add_test(NAME bench_smoke COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_bench.py
+                                    --bench $<TARGET_FILE:gpsatt-bench>
+                                    --script ${CMAKE_CURRENT_SOURCE_DIR}/../../tools/bench.py
+                                    --work ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke)
+  set_tests_properties(bench_smoke PROPERTIES LABELS "integration;host" TIMEOUT 300)
+endif()

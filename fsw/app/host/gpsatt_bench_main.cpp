@@ -1,0 +1,339 @@
+// gpsatt-bench: the flight trainer on a dumped calibration set, timed
+// (issue 13 item 1; docs/performance.md, "The trainer against MINPACK").
+//
+//   gpsatt-bench --set FILE --hidden H --out DIR [--iterations N] [--seed S]
+//                [--stride K] [--repeat R]
+//
+// FILE is a `--dump-calibration` training_set.csv. The flight's solver
+// (calib::LevenbergMarquardt over calib::MlpFit, the flight's default
+// settings from the parameter table, N iterations at the most: the flight's
+// lm.max_iterations unless given) starts from the flight's initial network
+// (Nguyen-Widrow, calibration.seed) and its training mse, validation mse
+// and mu are written after every accepted iteration with the process's CPU
+// time (DIR/trace_h<H>.csv); the initial parameters go to DIR/init_h<H>.csv
+// so that another solver can start from them. Then the accumulation of the
+// normal equations is timed at the initial parameters, R passes: the
+// flight's own pass (calib::LmNormalEquations::accumulate, Jacobian rows
+// evaluated in it), the Jacobian rows alone, and Eigen's rank update
+// (selfadjointView<Lower>::rankUpdate) of the same Jacobian, stored dense;
+// the two J^T J are compared. DIR/flight_h<H>.json holds the figures.
+//
+// Host code (heap, streams and Eigen's dynamic matrices are fine here); the
+// solver itself is the flight library's, in a static object.
+#include "fsw/calib/levenberg_marquardt.hpp"
+#include "fsw/calib/lm_normal_equations.hpp"
+#include "fsw/calib/lm_settings.hpp"
+#include "fsw/calib/mlp.hpp"
+#include "fsw/calib/mlp_fit.hpp"
+#include "fsw/core/capacities.hpp"
+#include "fsw/core/param_table.hpp"
+
+#include <Eigen/Dense>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+using gpsatt::Status;
+using gpsatt::Vec2;
+using gpsatt::calib::LevenbergMarquardt;
+using gpsatt::calib::LmNormalEquations;
+using gpsatt::calib::LmSettings;
+using gpsatt::calib::LmState;
+using gpsatt::calib::Mlp;
+using Fit = gpsatt::calib::MlpFit<gpsatt::cap::kWindowEntries>;
+constexpr std::size_t kNP = gpsatt::cap::kMaxMlpParameters;
+
+// Static: the solver holds the packed 402-parameter normal matrix (about 660 KB).
+Fit g_fit;
+LevenbergMarquardt<Fit, kNP> g_lm;
+LmNormalEquations<Fit, kNP> g_normal;
+
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+int fail(const std::string& msg) {
+  std::cerr << "gpsatt-bench: " << msg << "\n";
+  return 2;
+}
+
+struct Set {
+  std::vector<Vec2> inputs;
+  std::vector<Vec2> targets;
+  std::vector<int> validation;
+};
+
+// "sample,validation,in_x,in_y,target_x,target_y"; one line naming the file
+// and line on anything else.
+std::string read_set(const std::string& path, Set* set) {
+  std::ifstream f(path);
+  if (!f) {
+    return path + ": " + std::strerror(errno != 0 ? errno : ENOENT);
+  }
+  std::string line;
+  std::getline(f, line);
+  if (line != "sample,validation,in_x,in_y,target_x,target_y") {
+    return path + ":1: not a training_set.csv header (sample,validation,in_x,in_y,target_x,target_y)";
+  }
+  std::size_t number = 1;
+  while (std::getline(f, line)) {
+    ++number;
+    if (line.empty()) {
+      continue;
+    }
+    std::istringstream in(line);
+    double v[6];
+    char comma = 0;
+    bool ok = static_cast<bool>(in >> v[0]);
+    for (int k = 1; k < 6 && ok; ++k) {
+      ok = static_cast<bool>(in >> comma >> v[k]) && comma == ',';
+    }
+    if (!ok || !(v[1] == 0.0 || v[1] == 1.0)) {
+      return path + ":" + std::to_string(number) + ": expected 6 numbers, validation 0 or 1";
+    }
+    for (double x : v) {
+      if (!std::isfinite(x)) {
+        return path + ":" + std::to_string(number) + ": a value is not finite";
+      }
+    }
+    set->validation.push_back(static_cast<int>(v[1]));
+    set->inputs.emplace_back(v[2], v[3]);
+    set->targets.emplace_back(v[4], v[5]);
+  }
+  if (set->inputs.empty()) {
+    return path + ": no samples";
+  }
+  if (set->inputs.size() > gpsatt::cap::kWindowEntries) {
+    return path + ": " + std::to_string(set->inputs.size()) + " samples, more than the window's " +
+           std::to_string(gpsatt::cap::kWindowEntries);
+  }
+  return "";
+}
+
+bool parse_size(const char* s, std::size_t lo, std::size_t hi, std::size_t* out) {
+  char* end = nullptr;
+  errno = 0;
+  const unsigned long long v = std::strtoull(s, &end, 10);
+  if (errno != 0 || end == s || *end != '\0' || v < lo || v > hi) {
+    return false;
+  }
+  *out = static_cast<std::size_t>(v);
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string set_path;
+  std::string out;
+  std::size_t hidden = 0;
+  std::size_t iterations = gpsatt::param::default_of<std::size_t>(gpsatt::param::Id::LmMaxIterations);
+  std::size_t seed = gpsatt::param::default_of<std::size_t>(gpsatt::param::Id::NetworkSeed);
+  std::size_t stride = gpsatt::param::default_of<std::size_t>(gpsatt::param::Id::ValidationStride);
+  std::size_t repeat = 20;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (i + 1 >= argc) {
+      return fail("argument '" + a + "' needs a value (usage: gpsatt-bench --set FILE --hidden H --out DIR [--iterations N] [--seed S] [--stride K] [--repeat R])");
+    }
+    const char* v = argv[++i];
+    bool ok = true;
+    if (a == "--set") {
+      set_path = v;
+    } else if (a == "--out") {
+      out = v;
+    } else if (a == "--hidden") {
+      ok = parse_size(v, 1, Mlp::kMaxHidden, &hidden);
+    } else if (a == "--iterations") {
+      ok = parse_size(v, 1, 100000, &iterations);
+    } else if (a == "--seed") {
+      ok = parse_size(v, 0, 0xffffffffULL, &seed);
+    } else if (a == "--stride") {
+      ok = parse_size(v, 0, 100, &stride) && stride != 1;
+    } else if (a == "--repeat") {
+      ok = parse_size(v, 1, 10000, &repeat);
+    } else {
+      return fail("unknown argument '" + a + "'");
+    }
+    if (!ok) {
+      return fail("bad value '" + std::string(v) + "' for " + a);
+    }
+  }
+  if (set_path.empty() || out.empty() || hidden == 0) {
+    return fail("--set, --hidden and --out are required");
+  }
+  Set set;
+  const std::string why = read_set(set_path, &set);
+  if (!why.empty()) {
+    return fail(why);
+  }
+  const std::size_t n = set.inputs.size();
+  if (g_fit.configure(hidden, set.inputs.data(), set.targets.data(), n, stride) != Status::Ok) {
+    return fail("the fit refused the set (hidden " + std::to_string(hidden) + ", stride " +
+                std::to_string(stride) + ")");
+  }
+  std::size_t train = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (g_fit.is_validation(i) != (set.validation[i] == 1)) {
+      return fail(set_path + ": sample " + std::to_string(i) +
+                  ": its validation flag is not the flight's stride " + std::to_string(stride) +
+                  " (give --stride)");
+    }
+    train += g_fit.is_validation(i) ? 0 : 1;
+  }
+
+  Mlp net;
+  if (net.configure(hidden) != Status::Ok) {
+    return fail("bad hidden count");
+  }
+  net.initialize_nguyen_widrow(seed);
+  const std::size_t np = net.parameter_count();
+  const std::string tag = "_h" + std::to_string(hidden);
+  {
+    std::ofstream f(out + "/init" + tag + ".csv");
+    f.precision(17);
+    f << "index,value\n";
+    for (std::size_t p = 0; p < np; ++p) {
+      f << p << ',' << net.parameters()[p] << '\n';
+    }
+    if (!f) {
+      return fail(out + "/init" + tag + ".csv: cannot write");
+    }
+  }
+
+  // The flight trainer, one accepted iteration a call, timed.
+  LmSettings settings;  // the parameter table's defaults, as the flight's
+  settings.max_iterations = iterations;
+  std::ofstream trace(out + "/trace" + tag + ".csv");
+  trace.precision(17);
+  trace << "iteration,cpu_s,training_mse,validation_mse,mu\n";
+  const double t0 = cpu_seconds();
+  if (g_lm.start(&g_fit, net.parameters(), settings) != Status::Ok) {
+    return fail("the solver refused to start");
+  }
+  trace << 0 << ',' << cpu_seconds() - t0 << ',' << g_lm.training_mse() << ','
+        << g_lm.validation_mse() << ',' << g_lm.mu() << '\n';
+  while (g_lm.running()) {
+    (void)g_lm.step(1);  // the state is read below
+    trace << g_lm.iterations() << ',' << cpu_seconds() - t0 << ',' << g_lm.training_mse() << ','
+          << g_lm.validation_mse() << ',' << g_lm.mu() << '\n';
+  }
+  const double train_cpu = cpu_seconds() - t0;
+  if (!trace) {
+    return fail(out + "/trace" + tag + ".csv: cannot write");
+  }
+
+  // The accumulation at the initial parameters, three ways.
+  const double* w0 = net.parameters();
+  const std::size_t rows = 2 * train;
+  double s = cpu_seconds();
+  for (std::size_t r = 0; r < repeat; ++r) {
+    if (g_normal.accumulate(g_fit, n, np, w0, rows) != Status::Ok) {
+      return fail("accumulate failed");
+    }
+  }
+  const double accumulate_s = (cpu_seconds() - s) / static_cast<double>(repeat);
+  Eigen::MatrixXd jac(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(np));
+  std::vector<double> rx(kNP), ry(kNP);
+  double sink = 0.0;
+  double done_madds = 0.0;  // the multiply-adds the flight's pass does (it skips zero entries)
+  s = cpu_seconds();
+  for (std::size_t r = 0; r < repeat; ++r) {
+    Eigen::Index row = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (g_fit.is_validation(i)) {
+        continue;
+      }
+      const Vec2 o = Mlp::evaluate_with_jacobian(hidden, w0, set.inputs[i], rx.data(), ry.data());
+      sink += o.x();
+      if (r == 0) {
+        for (std::size_t p = 0; p < np; ++p) {
+          jac(row, static_cast<Eigen::Index>(p)) = rx[p];
+          jac(row + 1, static_cast<Eigen::Index>(p)) = ry[p];
+          done_madds += (rx[p] != 0.0 ? static_cast<double>(p + 1) : 0.0) +
+                        (ry[p] != 0.0 ? static_cast<double>(p + 1) : 0.0);
+        }
+      }
+      row += 2;
+    }
+  }
+  const double jacobian_s = (cpu_seconds() - s) / static_cast<double>(repeat);
+  Eigen::MatrixXd jtj(static_cast<Eigen::Index>(np), static_cast<Eigen::Index>(np));
+  s = cpu_seconds();
+  for (std::size_t r = 0; r < repeat; ++r) {
+    jtj.setZero();
+    jtj.selfadjointView<Eigen::Lower>().rankUpdate(jac.transpose());
+  }
+  const double eigen_s = (cpu_seconds() - s) / static_cast<double>(repeat);
+  double max_rel = 0.0;
+  double scale = 0.0;
+  for (std::size_t p = 0; p < np; ++p) {
+    scale = std::fmax(scale, std::fabs(jtj(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p))));
+  }
+  for (std::size_t p = 0; p < np; ++p) {
+    for (std::size_t c = 0; c <= p; ++c) {
+      const double d = g_normal.packed()[gpsatt::calib::packed_index(p, c)] -
+                       jtj(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(c));
+      max_rel = std::fmax(max_rel, std::fabs(d) / scale);
+    }
+  }
+  // The dense lower triangle's multiply-adds, 2 flops each, the same count
+  // for both (the flight's pass skips the zero half of the output rows).
+  const double flops = static_cast<double>(rows) * static_cast<double>(np) *
+                       static_cast<double>(np + 1);
+  const double flight_rank_s = accumulate_s - jacobian_s;
+
+  std::ofstream js(out + "/flight" + tag + ".json");
+  js.precision(10);
+  js << "{\n"
+     << "  \"hidden\": " << hidden << ",\n"
+     << "  \"parameters\": " << np << ",\n"
+     << "  \"samples\": " << n << ",\n"
+     << "  \"training_samples\": " << train << ",\n"
+     << "  \"seed\": " << seed << ",\n"
+     << "  \"iterations\": " << g_lm.iterations() << ",\n"
+     << "  \"trials\": " << g_lm.trials() << ",\n"
+     << "  \"state\": \"" << gpsatt::calib::lm_state_name(g_lm.state()) << "\",\n"
+     << "  \"final_training_mse\": " << g_lm.training_mse() << ",\n"
+     << "  \"final_validation_mse\": " << g_lm.validation_mse() << ",\n"
+     << "  \"training_cpu_s\": " << train_cpu << ",\n"
+     << "  \"accumulate_s\": " << accumulate_s << ",\n"
+     << "  \"jacobian_rows_s\": " << jacobian_s << ",\n"
+     << "  \"flight_rank_update_s\": " << flight_rank_s << ",\n"
+     << "  \"eigen_rank_update_s\": " << eigen_s << ",\n"
+     << "  \"rank_update_flops\": " << flops << ",\n"
+     << "  \"flight_flops_done\": " << 2.0 * done_madds << ",\n"
+     << "  \"flight_gflops_done\": "
+     << (flight_rank_s > 0.0 ? 2.0 * done_madds / flight_rank_s * 1e-9 : 0.0) << ",\n"
+     << "  \"flight_gflops\": " << (flight_rank_s > 0.0 ? flops / flight_rank_s * 1e-9 : 0.0) << ",\n"
+     << "  \"flight_gflops_with_jacobian\": " << flops / accumulate_s * 1e-9 << ",\n"
+     << "  \"eigen_gflops\": " << (eigen_s > 0.0 ? flops / eigen_s * 1e-9 : 0.0) << ",\n"
+     << "  \"jtj_max_relative_difference\": " << max_rel << ",\n"
+     << "  \"repeat\": " << repeat << ",\n"
+     << "  \"eigen_version\": \"" << EIGEN_WORLD_VERSION << '.' << EIGEN_MAJOR_VERSION << '.'
+     << EIGEN_MINOR_VERSION << "\",\n"
+     << "  \"sink\": " << (std::isfinite(sink) ? 0 : 1) << "\n"
+     << "}\n";
+  if (!js) {
+    return fail(out + "/flight" + tag + ".json: cannot write");
+  }
+  std::cout << "gpsatt-bench: H=" << hidden << ": " << g_lm.iterations() << " iterations ("
+            << gpsatt::calib::lm_state_name(g_lm.state()) << ") in " << train_cpu
+            << " s CPU, training mse " << g_lm.training_mse() << "; accumulation "
+            << flops / flight_rank_s * 1e-9 << " GFLOP/s against Eigen's " << flops / eigen_s * 1e-9
+            << "\n";
+  return 0;
+}
