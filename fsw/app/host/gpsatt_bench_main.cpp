@@ -86,7 +86,8 @@ std::string read_set(const std::string& path, Set* set) {
   std::string line;
   std::getline(f, line);
   if (line != "sample,validation,in_x,in_y,target_x,target_y") {
-    return path + ":1: not a training_set.csv header (sample,validation,in_x,in_y,target_x,target_y)";
+    return path +
+           ":1: not a training_set.csv header (sample,validation,in_x,in_y,target_x,target_y)";
   }
   std::size_t number = 1;
   while (std::getline(f, line)) {
@@ -140,14 +141,17 @@ int main(int argc, char** argv) {
   std::string set_path;
   std::string out;
   std::size_t hidden = 0;
-  std::size_t iterations = gpsatt::param::default_of<std::size_t>(gpsatt::param::Id::LmMaxIterations);
+  std::size_t iterations =
+      gpsatt::param::default_of<std::size_t>(gpsatt::param::Id::LmMaxIterations);
   std::size_t seed = gpsatt::param::default_of<std::size_t>(gpsatt::param::Id::NetworkSeed);
   std::size_t stride = gpsatt::param::default_of<std::size_t>(gpsatt::param::Id::ValidationStride);
   std::size_t repeat = 20;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (i + 1 >= argc) {
-      return fail("argument '" + a + "' needs a value (usage: gpsatt-bench --set FILE --hidden H --out DIR [--iterations N] [--seed S] [--stride K] [--repeat R])");
+      return fail("argument '" + a +
+                  "' needs a value (usage: gpsatt-bench --set FILE --hidden H --out DIR "
+                  "[--iterations N] [--seed S] [--stride K] [--repeat R])");
     }
     const char* v = argv[++i];
     bool ok = true;
@@ -281,7 +285,8 @@ int main(int argc, char** argv) {
   double max_rel = 0.0;
   double scale = 0.0;
   for (std::size_t p = 0; p < np; ++p) {
-    scale = std::fmax(scale, std::fabs(jtj(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p))));
+    scale = std::fmax(scale,
+                      std::fabs(jtj(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p))));
   }
   for (std::size_t p = 0; p < np; ++p) {
     for (std::size_t c = 0; c <= p; ++c) {
@@ -292,8 +297,8 @@ int main(int argc, char** argv) {
   }
   // The dense lower triangle's multiply-adds, 2 flops each, the same count
   // for both (the flight's pass skips the zero half of the output rows).
-  const double flops = static_cast<double>(rows) * static_cast<double>(np) *
-                       static_cast<double>(np + 1);
+  const double flops =
+      static_cast<double>(rows) * static_cast<double>(np) * static_cast<double>(np + 1);
   const double flight_rank_s = accumulate_s - jacobian_s;
 
   std::ofstream js(out + "/flight" + tag + ".json");
@@ -318,7 +323,8 @@ int main(int argc, char** argv) {
      << "  \"flight_flops_done\": " << 2.0 * done_madds << ",\n"
      << "  \"flight_gflops_done\": "
      << (flight_rank_s > 0.0 ? 2.0 * done_madds / flight_rank_s * 1e-9 : 0.0) << ",\n"
-     << "  \"flight_gflops\": " << (flight_rank_s > 0.0 ? flops / flight_rank_s * 1e-9 : 0.0) << ",\n"
+     << "  \"flight_gflops\": " << (flight_rank_s > 0.0 ? flops / flight_rank_s * 1e-9 : 0.0)
+     << ",\n"
      << "  \"flight_gflops_with_jacobian\": " << flops / accumulate_s * 1e-9 << ",\n"
      << "  \"eigen_gflops\": " << (eigen_s > 0.0 ? flops / eigen_s * 1e-9 : 0.0) << ",\n"
      << "  \"jtj_max_relative_difference\": " << max_rel << ",\n"
