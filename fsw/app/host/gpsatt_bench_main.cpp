@@ -12,7 +12,7 @@
 // and mu are written after every accepted iteration with the process's CPU
 // time (DIR/trace_h<H>.csv); the initial parameters go to DIR/init_h<H>.csv
 // so that another solver can start from them. Then the accumulation of the
-// normal equations is timed at the initial parameters, R passes: the
+// normal equations is timed at the trained parameters, R passes: the
 // flight's own pass (calib::LmNormalEquations::accumulate, Jacobian rows
 // evaluated in it), the Jacobian rows alone, and Eigen's rank update
 // (selfadjointView<Lower>::rankUpdate) of the same Jacobian, stored dense;
@@ -240,8 +240,12 @@ int main(int argc, char** argv) {
     return fail(out + "/trace" + tag + ".csv: cannot write");
   }
 
-  // The accumulation at the initial parameters, three ways.
-  const double* w0 = net.parameters();
+  // The accumulation at the trained parameters, three ways. (Not at the
+  // initial ones: the initial output layer is zero, so every hidden-layer
+  // entry of the Jacobian is zero there and the flight's pass, which skips
+  // zero entries, would look faster than it runs in training.)
+  std::vector<double> trained(g_lm.parameters(), g_lm.parameters() + np);
+  const double* w0 = trained.data();
   const std::size_t rows = 2 * train;
   double s = cpu_seconds();
   for (std::size_t r = 0; r < repeat; ++r) {
