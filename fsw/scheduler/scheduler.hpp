@@ -19,8 +19,11 @@ namespace gpsatt::scheduler {
 
 constexpr std::size_t kMaxStages = 16;  // stage table capacity
 
-// Monotonic tick count (microseconds on the host, cycles on the target);
-// differences are taken modulo 2^64, so a wrapping counter is fine.
+// Monotonic tick count in microseconds, the unit of the stage budgets and
+// the frame's execution time (the host's steady clock; on the target the
+// image's counter divided to microseconds, fsw/app/target_ticks.hpp);
+// differences are taken modulo 2^64, so a counter that wraps at 2^64 is
+// fine (a narrower hardware counter must be extended before it gets here).
 using TickFn = std::uint64_t (*)(void* context);
 
 struct StageSpec {
