@@ -210,7 +210,8 @@ def main():
         # issue's "3.1e-6 after 300 iterations"), and its CPU time to get there. The
         # network it returns is the best-validation one (the solver restores it at
         # the end; its training mse, flight["final_training_mse"], is higher).
-        target = min(tr_mse)
+        # Within 1e-9 relative: the Gram pass's trajectory differs by rounding only.
+        target = min(tr_mse) * (1.0 + 1e-9)
         f_cpu = flight["training_cpu_s"]
         f_reach = next(c for c, m in zip(tr_cpu, tr_mse) if m <= target)
         row = {"hidden": h, "parameters": 5 * h + 2, "training_samples": net.n,
@@ -226,6 +227,18 @@ def main():
                    "eigen_gflops", "jtj_max_relative_difference")}}
         row["accumulation"]["share_of_eigen"] = (flight["flight_gflops"] / flight["eigen_gflops"]
                                                  if flight["eigen_gflops"] > 0 else None)
+        for k in ("gram_accumulate_s", "gram_jtj_max_relative_difference",
+                  "gram_gradient_max_relative_difference"):
+            row["accumulation"][k] = flight.get(k)
+        # The same trainer accumulating through the Gram pass (gpsatt-bench --gram), if run.
+        gpath = base % ("trace", h) + "g.csv"
+        if os.path.exists(gpath):
+            g_cpu = read_csv_column(gpath, "cpu_s")
+            g_mse = read_csv_column(gpath, "training_mse")
+            g_reach = next((c for c, m in zip(g_cpu, g_mse) if m <= target), None)
+            row["flight_gram"] = {"iterations": len(g_mse) - 1, "cpu_s": g_cpu[-1],
+                                  "cpu_to_target_s": g_reach, "best_mse": min(g_mse),
+                                  "ratio_to_flight": (g_reach / f_reach if g_reach else None)}
         for method in ("lm", "trf"):
             print("bench.py: H=%d: scipy %s from the flight's initial weights (cap %.0f s CPU)"
                   % (h, method, a.cap * f_cpu), file=sys.stderr, flush=True)
@@ -260,6 +273,12 @@ def main():
         lines.append("| %d | %d | flight LM | %d | %.2f | 1 | %.4g | %.4g | %s |" % (
             r["hidden"], r["parameters"], fl["iterations"], fl["cpu_to_target_s"], fl["target_mse"],
             fl["target_mse"], fl["state"]))
+        g = r.get("flight_gram")
+        if g:
+            lines.append("| %d | %d | flight LM, Gram pass | %d | %s | %s | - | %.4g | |" % (
+                r["hidden"], r["parameters"], g["iterations"],
+                fmt(g["cpu_to_target_s"], "%.2f"), fmt(g["ratio_to_flight"], "%.2f"),
+                g["best_mse"]))
         for m, label in (("lm", "scipy MINPACK LM"), ("trf", "scipy TRF")):
             s = r[m]
             lines.append("| %d | %d | %s | %d | %s | %s | %s | %.4g | %s |" % (
@@ -283,15 +302,18 @@ def main():
               "",
               "## The accumulation of J^T J",
               "",
-              "| H | rows | flight pass, s | of which Jacobian rows, s | Eigen rankUpdate, s | flight GFLOP/s (dense count) | Eigen GFLOP/s | flight / Eigen | flight GFLOP/s (flops done) | J^T J agree to |",
-              "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
+              "| H | rows | flight pass, s | of which Jacobian rows, s | Eigen rankUpdate, s | flight GFLOP/s (dense count) | Eigen GFLOP/s | flight / Eigen | flight GFLOP/s (flops done) | J^T J agree to | Gram pass, s | Gram pass GFLOP/s (dense count) | Gram J^T J agree to |",
+              "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
     for r in results:
         c = r["accumulation"]
-        lines.append("| %d | %d | %.4f | %.4f | %.4f | %.2f | %.2f | %.0f %% | %.2f | %.1e |" % (
+        gs = c.get("gram_accumulate_s")
+        lines.append("| %d | %d | %.4f | %.4f | %.4f | %.2f | %.2f | %.0f %% | %.2f | %.1e | %s | %s | %s |" % (
             r["hidden"], 2 * r["training_samples"], c["accumulate_s"], c["jacobian_rows_s"],
             c["eigen_rank_update_s"], c["flight_gflops"], c["eigen_gflops"],
             100.0 * (c["share_of_eigen"] or 0.0), c["flight_gflops_done"],
-            c["jtj_max_relative_difference"]))
+            c["jtj_max_relative_difference"], fmt(gs, "%.4f"),
+            fmt(c["rank_update_flops"] / gs * 1e-9 if gs else None, "%.2f"),
+            fmt(c.get("gram_jtj_max_relative_difference"), "%.1e")))
     lines += ["",
               "GFLOP/s (dense count) count the dense lower triangle of J^T J, rows x P x (P + 1) "
               "flops, for both: the same result in less time is a higher rate. The flight pass "
@@ -300,7 +322,11 @@ def main():
               "the flops it does. "
               "The flight rate is its accumulation pass less the time of evaluating the same "
               "Jacobian rows alone; Eigen's is `selfadjointView<Lower>().rankUpdate(J^T)` on "
-              "the same Jacobian stored dense (gpsatt-bench, host release build).", ""]
+              "the same Jacobian stored dense (gpsatt-bench, host release build). The Gram pass "
+              "(LmNormalEquations::accumulate_gram) builds the same J^T J from the Gram matrix "
+              "of one (4H + 1)-vector a sample, Jacobian evaluation included in its time; the "
+              "trainer uses it with LmSettings::gram_accumulation (not yet a flight parameter).",
+              ""]
     with open(os.path.join(a.dir, "bench.md"), "w") as f:
         f.write("\n".join(lines))
     print("\n".join(lines))

@@ -159,7 +159,15 @@ class LevenbergMarquardt {
   // One iteration: the normal equations at w_, then damped trials until one
   // lowers the training loss (accepted) or mu passes mu_max.
   void iterate() {
-    if (eq_.accumulate(*model_, samples_, n_, w_.data(), train_residuals_) != Status::Ok) {
+    Status accumulated = Status::Ok;
+    if constexpr (HasGramStructure<Model>::value) {
+      accumulated = settings_.gram_accumulation
+                        ? eq_.accumulate_gram(*model_, samples_, n_, w_.data(), train_residuals_)
+                        : eq_.accumulate(*model_, samples_, n_, w_.data(), train_residuals_);
+    } else {
+      accumulated = eq_.accumulate(*model_, samples_, n_, w_.data(), train_residuals_);
+    }
+    if (accumulated != Status::Ok) {
       finish(LmState::NotFinite);
       return;
     }
@@ -338,11 +346,11 @@ class LevenbergMarquardt {
   std::size_t non_finite_trials_ = 0;
   std::size_t validation_fails_ = 0;
 
-  LmNormalEquations<Model, NP> eq_{};           // J^T J (+ mu I, its factor), J^T r
-  std::array<double, NP> step_{};               // h
-  std::array<double, NP> w_{};                  // current parameters
-  std::array<double, NP> trial_{};              // w + h
-  std::array<double, NP> best_{};               // best so far
+  LmNormalEquations<Model, NP> eq_{};  // J^T J (+ mu I, its factor), J^T r
+  std::array<double, NP> step_{};      // h
+  std::array<double, NP> w_{};         // current parameters
+  std::array<double, NP> trial_{};     // w + h
+  std::array<double, NP> best_{};      // best so far
 };
 
 }  // namespace gpsatt::calib

@@ -21,8 +21,16 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
+#include <type_traits>
 
 namespace gpsatt::calib {
+
+// True for a Model with the 2-H-2 network's Gram structure (accumulate_gram).
+template <class M, class = void>
+struct HasGramStructure : std::false_type {};
+template <class M>
+struct HasGramStructure<M, std::void_t<decltype(M::kGramStructure)>>
+    : std::bool_constant<M::kGramStructure> {};
 
 template <typename Model, std::size_t NP>
 class LmNormalEquations {
@@ -49,7 +57,8 @@ class LmNormalEquations {
       if (model.is_validation(i)) {
         continue;
       }
-      if (model.residuals_and_jacobian(i, params, residual_.data(), rows_.data(), NP) != Status::Ok) {
+      if (model.residuals_and_jacobian(i, params, residual_.data(), rows_.data(), NP) !=
+          Status::Ok) {
         return Status::NotFinite;
       }
       for (std::size_t k = 0; k < kResiduals; ++k) {
@@ -88,8 +97,84 @@ class LmNormalEquations {
     return Status::Ok;
   }
 
-  Status sum_of_squares(const Model& model, std::size_t samples, const double* params, bool validation,
-                        double* out) {
+  // The same results through the 2-H-2 network's structure (a Model with
+  // kGramStructure, MlpFit): both Jacobian rows of a sample are scalings of
+  // one Gram vector v (4H + 1 values, Mlp::evaluate_with_gram_vector), so
+  // J^T J = sum_o S_o G S_o^T with G = sum over the samples of v v^T, and
+  // J^T r = sum_o S_o (sum v r_o). G is accumulated in the leading rows of
+  // the packed storage (its packed layout is J^T J's for rows < 4H + 1),
+  // then expanded in place into J^T J from the last row up, so that every G
+  // entry is read before its place is written; v and the two sums use the
+  // diagonal and row buffers. About half the multiply-adds of accumulate()
+  // and no zero tests; the sums run in another order, so the result agrees
+  // with accumulate() to rounding, not to the bit.
+  Status accumulate_gram(const Model& model, std::size_t samples, std::size_t n,
+                         const double* params, std::size_t train_residuals) {
+    const std::size_t h = model.hidden();
+    const std::size_t m = 4 * h + 1;  // Gram vector length
+    if (n != 5 * h + 2 || n > NP || 2 * m > kResiduals * NP) {
+      return Status::InvalidArgument;
+    }
+    double* v = diagonal_.data();
+    double* gx = rows_.data();
+    double* gy = rows_.data() + m;
+    for (std::size_t e = 0; e < packed_size(m) && e < kPackedSize; ++e) {
+      packed_[e] = 0.0;
+    }
+    for (std::size_t q = 0; q < m; ++q) {
+      gx[q] = 0.0;
+      gy[q] = 0.0;
+    }
+    double r[2] = {0.0, 0.0};
+    for (std::size_t i = 0; i < samples && i < kMaxSamples; ++i) {
+      if (model.is_validation(i)) {
+        continue;
+      }
+      if (model.residuals_and_gram_vector(i, params, r, v) != Status::Ok || !std::isfinite(r[0]) ||
+          !std::isfinite(r[1])) {
+        return Status::NotFinite;
+      }
+      for (std::size_t q = 0; q < m; ++q) {
+        if (!std::isfinite(v[q])) {
+          return Status::NotFinite;
+        }
+      }
+      for (std::size_t q = 0; q < m; ++q) {
+        const double vq = v[q];
+        gx[q] += vq * r[0];
+        gy[q] += vq * r[1];
+        double* g_row = packed_.data() + packed_index(q, 0);
+        for (std::size_t c = 0; c <= q; ++c) {
+          g_row[c] += vq * v[c];
+        }
+      }
+    }
+    expand_gram(params, h);
+    // The gradient J^T r: hidden parameters through both outputs' weights.
+    for (std::size_t p = 0; p < 3 * h; ++p) {
+      const std::size_t j = p < 2 * h ? p / 2 : p - 2 * h;
+      gradient_[p] = params[3 * h + j] * gx[p] + params[4 * h + j] * gy[p];
+    }
+    for (std::size_t j = 0; j < h; ++j) {
+      gradient_[3 * h + j] = gx[3 * h + j];
+      gradient_[4 * h + j] = gy[3 * h + j];
+    }
+    gradient_[5 * h] = gx[4 * h];
+    gradient_[5 * h + 1] = gy[4 * h];
+    double g2 = 0.0;
+    for (std::size_t p = 0; p < n; ++p) {
+      diagonal_[p] = packed_[packed_index(p, p)];
+      g2 += gradient_[p] * gradient_[p];
+    }
+    if (!std::isfinite(g2)) {
+      return Status::NotFinite;
+    }
+    gradient_norm_ = 2.0 * std::sqrt(g2) / static_cast<double>(train_residuals);
+    return Status::Ok;
+  }
+
+  Status sum_of_squares(const Model& model, std::size_t samples, const double* params,
+                        bool validation, double* out) {
     double sse = 0.0;
     for (std::size_t i = 0; i < samples && i < kMaxSamples; ++i) {
       if (model.is_validation(i) != validation) {
@@ -123,6 +208,39 @@ class LmNormalEquations {
   double gradient_norm() const { return gradient_norm_; }
 
  private:
+  // G (rows < 4H + 1 of packed_) into J^T J (5H + 2 rows), in place, from
+  // the last row up. Parameter p is hidden (p < 3H: v index p, unit j(p)),
+  // or of output o: W2(o, j) (v index 3H + j) or b2(o) (v index 4H).
+  void expand_gram(const double* params, std::size_t h) {
+    const std::size_t n = 5 * h + 2;
+    for (std::size_t back = 0; back < n && back < NP; ++back) {
+      const std::size_t p = n - 1 - back;
+      double* row = packed_.data() + packed_index(p, 0);
+      if (p < 3 * h) {  // hidden x hidden, in place
+        const std::size_t jp = p < 2 * h ? p / 2 : p - 2 * h;
+        const double ax = params[3 * h + jp];
+        const double ay = params[4 * h + jp];
+        for (std::size_t c = 0; c <= p; ++c) {
+          const std::size_t jc = c < 2 * h ? c / 2 : c - 2 * h;
+          row[c] *= ax * params[3 * h + jc] + ay * params[4 * h + jc];
+        }
+        continue;
+      }
+      const std::size_t o = (p < 4 * h) ? 0 : (p < 5 * h) ? 1 : p - 5 * h;
+      const std::size_t q = (p < 5 * h) ? 3 * h + (p - 3 * h - o * h) : 4 * h;
+      const double* g = packed_.data() + packed_index(q, 0);  // G row q (q <= p)
+      for (std::size_t c = 0; c < 3 * h; ++c) {               // x hidden
+        const std::size_t jc = c < 2 * h ? c / 2 : c - 2 * h;
+        row[c] = params[3 * h + o * h + jc] * g[c];
+      }
+      for (std::size_t c = 3 * h; c <= p; ++c) {  // x output parameters
+        const std::size_t oc = (c < 4 * h) ? 0 : (c < 5 * h) ? 1 : c - 5 * h;
+        const std::size_t qc = (c < 5 * h) ? 3 * h + (c - 3 * h - oc * h) : 4 * h;
+        row[c] = (oc == o) ? g[qc] : 0.0;  // qc <= q: in G row q
+      }
+    }
+  }
+
   double gradient_norm_ = 0.0;
   std::array<double, kPackedSize> packed_{};    // J^T J + mu I, then its factor
   std::array<double, NP> diagonal_{};           // diag(J^T J), exact across retries

@@ -35,6 +35,10 @@ struct LmSettings {
   std::size_t max_iterations = param::default_of<std::size_t>(param::Id::LmMaxIterations);
   std::size_t max_validation_fails =
       param::default_of<std::size_t>(param::Id::LmMaxValidationFails);
+  // J^T J through the network's Gram structure (LmNormalEquations::
+  // accumulate_gram) where the model has it (MlpFit); not a flight
+  // parameter yet: measured by tools/gpsatt bench (docs/performance.md).
+  bool gram_accumulation = false;
 };
 
 static_assert(static_cast<int>(DampingRule::Trainlm) == 0 &&

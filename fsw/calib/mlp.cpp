@@ -70,10 +70,11 @@ Status Mlp::set_parameters(const double* params, std::size_t count) {
 namespace {
 
 // The forward pass, and with kJacobian its rows (row_x, row_y: d out / d
-// params), in one loop over the hidden units; evaluate() and
-// evaluate_with_jacobian() are its two instances (the same arithmetic for
+// params), or with kGram the sample's Gram vector (into row_x), in one loop
+// over the hidden units; evaluate(), evaluate_with_jacobian() and
+// evaluate_with_gram_vector() are its instances (the same arithmetic for
 // the outputs).
-template <bool kJacobian>
+template <bool kJacobian, bool kGram = false>
 Vec2 forward(std::size_t hidden, const double* params, const Vec2& xy, double* row_x,
              double* row_y) {
   GPSATT_ASSERT(hidden <= Mlp::kMaxHidden);
@@ -106,6 +107,16 @@ Vec2 forward(std::size_t hidden, const double* params, const Vec2& xy, double* r
       row_y[Mlp::w2_index(hidden, 0, j)] = 0.0;
       row_y[Mlp::w2_index(hidden, 1, j)] = h;
     }
+    if constexpr (kGram) {
+      const double slope = 1.0 - h * h;
+      row_x[2 * j] = slope * xn;
+      row_x[2 * j + 1] = slope * yn;
+      row_x[2 * hidden + j] = slope;
+      row_x[3 * hidden + j] = h;
+    }
+  }
+  if constexpr (kGram) {
+    row_x[4 * hidden] = 1.0;
   }
   if constexpr (kJacobian) {
     row_x[Mlp::b2_index(hidden, 0)] = 1.0;
@@ -125,6 +136,11 @@ Vec2 Mlp::evaluate(std::size_t hidden, const double* params, const Vec2& xy) {
 Vec2 Mlp::evaluate_with_jacobian(std::size_t hidden, const double* params, const Vec2& xy,
                                  double* row_x, double* row_y) {
   return forward<true>(hidden, params, xy, row_x, row_y);
+}
+
+Vec2 Mlp::evaluate_with_gram_vector(std::size_t hidden, const double* params, const Vec2& xy,
+                                    double* v) {
+  return forward<false, true>(hidden, params, xy, v, nullptr);
 }
 
 }  // namespace gpsatt::calib

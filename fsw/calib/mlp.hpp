@@ -80,6 +80,13 @@ class Mlp {
   static Vec2 evaluate_with_jacobian(std::size_t hidden, const double* params, const Vec2& xy,
                                      double* row_x, double* row_y);
 
+  // Output and the sample's Gram vector v (4 hidden + 1 values): both
+  // Jacobian rows are scalings of it, row_o = S_o v (lm_gram.hpp):
+  //   v[2j + k] = (1 - h_j^2) x_k / s,  v[2H + j] = 1 - h_j^2,
+  //   v[3H + j] = h_j,                  v[4H] = 1.
+  static Vec2 evaluate_with_gram_vector(std::size_t hidden, const double* params, const Vec2& xy,
+                                        double* v);
+
  private:
   std::size_t hidden_ = 0;
   std::array<double, kMaxParameters> params_{};

@@ -51,6 +51,18 @@ class MlpFit {
     return Status::Ok;
   }
 
+  // The Gram structure (lm_gram.hpp): the hidden count and sample i's
+  // residuals with its Gram vector (4 hidden + 1 values).
+  static constexpr bool kGramStructure = true;
+  std::size_t hidden() const { return hidden_; }
+  Status residuals_and_gram_vector(std::size_t i, const double* params, double* r,
+                                   double* v) const {
+    const Vec2 out = Mlp::evaluate_with_gram_vector(hidden_, params, inputs_[i], v);
+    r[0] = out.x() - targets_[i].x();
+    r[1] = out.y() - targets_[i].y();
+    return Status::Ok;
+  }
+
   Status residuals_and_jacobian(std::size_t i, const double* params, double* r, double* rows,
                                 std::size_t stride) const {
     const Vec2 out = Mlp::evaluate_with_jacobian(hidden_, params, inputs_[i], rows, rows + stride);

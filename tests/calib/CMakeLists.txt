@@ -5,7 +5,8 @@ gpsatt_add_test(calib SOURCES
   test_levenberg_marquardt.cpp
   test_mlp_training.cpp
   test_calibrator.cpp
-  test_rbf.cpp)
+  test_rbf.cpp
+  test_lm_gram.cpp)
 # The refusal and stop-rule paths in their own executable: each test program
 # holds its solvers and calibrators statically, and the two together do not
 # fit the Cortex-M7 test image's 4 MiB of RAM (docs/testing.md).

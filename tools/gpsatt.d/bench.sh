@@ -7,7 +7,8 @@
 # (thesis-known by default) with --dump-calibration, flown headless into
 # out/bench/runs/<name>/ (reused unless --force). Then, per hidden count
 # (40 and 80 by default): gpsatt-bench runs the flight trainer (the host
-# release build) and times the accumulation against Eigen's rank update;
+# release build) and times the accumulation against Eigen's rank update,
+# then again with the trainer accumulating through the Gram pass (--gram);
 # tools/bench.py runs scipy's MINPACK LM and TRF from the same initial
 # weights on the same training samples and writes out/bench/bench.md and
 # bench.json.
@@ -47,6 +48,9 @@ cmd_bench() {
     say "bench: the flight trainer, $h hidden units (gpsatt-bench)"
     "$RUN_BIN/gpsatt-bench" --set "$d/dump/training_set.csv" --hidden "$h" --out "$o" "${args[@]}" ||
       die "bench: gpsatt-bench failed at $h hidden units"
+    say "bench: the flight trainer through the Gram pass, $h hidden units (gpsatt-bench --gram)"
+    "$RUN_BIN/gpsatt-bench" --set "$d/dump/training_set.csv" --hidden "$h" --out "$o" --gram "${args[@]}" ||
+      die "bench: gpsatt-bench --gram failed at $h hidden units"
   done
   say "bench: scipy MINPACK LM and TRF from the same initial weights (tools/bench.py)"
   OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1 \

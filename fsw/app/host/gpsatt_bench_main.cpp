@@ -2,7 +2,7 @@
 // (issue 13 item 1; docs/performance.md, "The trainer against MINPACK").
 //
 //   gpsatt-bench --set FILE --hidden H --out DIR [--iterations N] [--seed S]
-//                [--stride K] [--repeat R]
+//                [--stride K] [--repeat R] [--gram]
 //
 // FILE is a `--dump-calibration` training_set.csv. The flight's solver
 // (calib::LevenbergMarquardt over calib::MlpFit, the flight's default
@@ -16,7 +16,11 @@
 // flight's own pass (calib::LmNormalEquations::accumulate, Jacobian rows
 // evaluated in it), the Jacobian rows alone, and Eigen's rank update
 // (selfadjointView<Lower>::rankUpdate) of the same Jacobian, stored dense;
-// the two J^T J are compared. DIR/flight_h<H>.json holds the figures.
+// the two J^T J are compared; and the Gram pass (accumulate_gram, the
+// network's structure) timed and compared the same way. DIR/flight_h<H>.json
+// holds the figures. With --gram the trainer itself accumulates through the
+// Gram pass (LmSettings::gram_accumulation) and the files are
+// trace_h<H>g.csv, init_h<H>g.csv, flight_h<H>g.json.
 //
 // Host code (heap, streams and Eigen's dynamic matrices are fine here); the
 // solver itself is the flight library's, in a static object.
@@ -146,8 +150,13 @@ int main(int argc, char** argv) {
   std::size_t seed = gpsatt::param::default_of<std::size_t>(gpsatt::param::Id::NetworkSeed);
   std::size_t stride = gpsatt::param::default_of<std::size_t>(gpsatt::param::Id::ValidationStride);
   std::size_t repeat = 20;
+  bool gram = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
+    if (a == "--gram") {
+      gram = true;
+      continue;
+    }
     if (i + 1 >= argc) {
       return fail("argument '" + a +
                   "' needs a value (usage: gpsatt-bench --set FILE --hidden H --out DIR "
@@ -205,7 +214,7 @@ int main(int argc, char** argv) {
   }
   net.initialize_nguyen_widrow(seed);
   const std::size_t np = net.parameter_count();
-  const std::string tag = "_h" + std::to_string(hidden);
+  const std::string tag = "_h" + std::to_string(hidden) + (gram ? "g" : "");
   {
     std::ofstream f(out + "/init" + tag + ".csv");
     f.precision(17);
@@ -221,6 +230,7 @@ int main(int argc, char** argv) {
   // The flight trainer, one accepted iteration a call, timed.
   LmSettings settings;  // the parameter table's defaults, as the flight's
   settings.max_iterations = iterations;
+  settings.gram_accumulation = gram;
   std::ofstream trace(out + "/trace" + tag + ".csv");
   trace.precision(17);
   trace << "iteration,cpu_s,training_mse,validation_mse,mu\n";
@@ -254,6 +264,14 @@ int main(int argc, char** argv) {
     }
   }
   const double accumulate_s = (cpu_seconds() - s) / static_cast<double>(repeat);
+  static LmNormalEquations<Fit, kNP> gram_eq;
+  s = cpu_seconds();
+  for (std::size_t r = 0; r < repeat; ++r) {
+    if (gram_eq.accumulate_gram(g_fit, n, np, w0, rows) != Status::Ok) {
+      return fail("accumulate_gram failed");
+    }
+  }
+  const double gram_s = (cpu_seconds() - s) / static_cast<double>(repeat);
   Eigen::MatrixXd jac(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(np));
   std::vector<double> rx(kNP), ry(kNP);
   double sink = 0.0;
@@ -287,6 +305,9 @@ int main(int argc, char** argv) {
   }
   const double eigen_s = (cpu_seconds() - s) / static_cast<double>(repeat);
   double max_rel = 0.0;
+  double gram_rel = 0.0;
+  double grad_rel = 0.0;
+  double grad_scale = 0.0;
   double scale = 0.0;
   for (std::size_t p = 0; p < np; ++p) {
     scale = std::fmax(scale,
@@ -297,7 +318,17 @@ int main(int argc, char** argv) {
       const double d = g_normal.packed()[gpsatt::calib::packed_index(p, c)] -
                        jtj(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(c));
       max_rel = std::fmax(max_rel, std::fabs(d) / scale);
+      const double dg = gram_eq.packed()[gpsatt::calib::packed_index(p, c)] -
+                        jtj(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(c));
+      gram_rel = std::fmax(gram_rel, std::fabs(dg) / scale);
     }
+  }
+  for (std::size_t p = 0; p < np; ++p) {
+    grad_scale = std::fmax(grad_scale, std::fabs(g_normal.gradient()[p]));
+  }
+  for (std::size_t p = 0; p < np; ++p) {
+    grad_rel = std::fmax(grad_rel, std::fabs(g_normal.gradient()[p] - gram_eq.gradient()[p]) /
+                                       (grad_scale > 0.0 ? grad_scale : 1.0));
   }
   // The dense lower triangle's multiply-adds, 2 flops each, the same count
   // for both (the flight's pass skips the zero half of the output rows).
@@ -332,6 +363,10 @@ int main(int argc, char** argv) {
      << "  \"flight_gflops_with_jacobian\": " << flops / accumulate_s * 1e-9 << ",\n"
      << "  \"eigen_gflops\": " << (eigen_s > 0.0 ? flops / eigen_s * 1e-9 : 0.0) << ",\n"
      << "  \"jtj_max_relative_difference\": " << max_rel << ",\n"
+     << "  \"gram_accumulation_in_training\": " << (gram ? "true" : "false") << ",\n"
+     << "  \"gram_accumulate_s\": " << gram_s << ",\n"
+     << "  \"gram_jtj_max_relative_difference\": " << gram_rel << ",\n"
+     << "  \"gram_gradient_max_relative_difference\": " << grad_rel << ",\n"
      << "  \"repeat\": " << repeat << ",\n"
      << "  \"eigen_version\": \"" << EIGEN_WORLD_VERSION << '.' << EIGEN_MAJOR_VERSION << '.'
      << EIGEN_MINOR_VERSION << "\",\n"

@@ -1,0 +1,124 @@
+// The Levenberg-Marquardt normal equations through the 2-H-2 network's Gram
+// structure (LmNormalEquations::accumulate_gram) against the row-by-row pass
+// (accumulate), and a training that uses it against one that does not.
+#include "fsw/calib/levenberg_marquardt.hpp"
+#include "fsw/calib/lm_normal_equations.hpp"
+#include "fsw/calib/mlp.hpp"
+#include "fsw/calib/mlp_fit.hpp"
+#include "fsw/calib/rng.hpp"
+#include "tests/support/constants.hpp"
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+
+#include "CppUTest/TestHarness.h"
+
+using namespace gpsatt;
+using namespace gpsatt::calib;
+
+namespace {
+
+constexpr std::size_t kSamples = 300;
+constexpr std::size_t kHidden = 7;
+constexpr std::size_t kP = Mlp::parameter_count(kHidden);
+using Fit = MlpFit<kSamples>;
+using Equations = LmNormalEquations<Fit, kP>;
+
+std::array<Vec2, kSamples> g_inputs;
+std::array<Vec2, kSamples> g_targets;
+std::array<double, kP> g_params;
+Fit g_fit;
+Equations g_rows;
+Equations g_gram;
+
+// Inputs in the mask's disk, targets a smooth distortion of them; every
+// parameter drawn (the output layer too: at zero the hidden block of the
+// Jacobian vanishes and would test nothing).
+void make(std::uint64_t seed) {
+  Xoshiro256 rng(seed);
+  const double r = Mlp::kInputScale / std::sqrt(2.0);
+  for (std::size_t i = 0; i < kSamples; ++i) {
+    g_inputs[i] = Vec2(rng.uniform(-r, r), rng.uniform(-r, r));
+    g_targets[i] = g_inputs[i] + Vec2(0.004 * std::sin(2.0 * g_inputs[i].x()),
+                                      0.003 * std::cos(1.5 * g_inputs[i].y()));
+  }
+  for (double& p : g_params) {
+    p = rng.uniform(-1.5, 1.5);
+  }
+}
+
+std::size_t train_residuals() {
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < kSamples; ++i) {
+    n += g_fit.is_validation(i) ? 0 : 2;
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST_GROUP(LmGram){void setup() override{make(77);
+CHECK(g_fit.configure(kHidden, g_inputs.data(), g_targets.data(), kSamples, 5) == Status::Ok);
+}
+}
+;
+
+TEST(LmGram, TheGramPassGivesTheRowPassNormalEquations) {
+  const std::size_t tr = train_residuals();
+  CHECK(g_rows.accumulate(g_fit, kSamples, kP, g_params.data(), tr) == Status::Ok);
+  CHECK(g_gram.accumulate_gram(g_fit, kSamples, kP, g_params.data(), tr) == Status::Ok);
+  double scale = 0.0;
+  for (std::size_t p = 0; p < kP; ++p) {
+    scale = std::fmax(scale, std::fabs(g_rows.diagonal()[p]));
+  }
+  CHECK(scale > 1.0);  // not a vanishing matrix
+  double worst = 0.0;
+  std::size_t nonzero_cross = 0;
+  for (std::size_t p = 0; p < kP; ++p) {
+    for (std::size_t c = 0; c <= p; ++c) {
+      const double a = g_rows.packed()[packed_index(p, c)];
+      const double b = g_gram.packed()[packed_index(p, c)];
+      worst = std::fmax(worst, std::fabs(a - b) / scale);
+      nonzero_cross += (p < 3 * kHidden && a != 0.0) ? 1 : 0;
+    }
+    DOUBLES_EQUAL(g_rows.diagonal()[p], g_gram.diagonal()[p], 1e-12 * scale);
+    DOUBLES_EQUAL(g_rows.gradient()[p], g_gram.gradient()[p], 1e-12 * scale);
+  }
+  // Measured: 2e-16 (rounding, the sums run in another order).
+  CHECK(worst < 1e-13);
+  CHECK(nonzero_cross > 3 * kHidden);  // the hidden block is populated
+  DOUBLES_EQUAL(g_rows.gradient_norm(), g_gram.gradient_norm(), 1e-12 * g_rows.gradient_norm());
+}
+
+TEST(LmGram, TheGramPassRefusesAnotherParameterCountAndANonFiniteInput) {
+  const std::size_t tr = train_residuals();
+  CHECK(g_gram.accumulate_gram(g_fit, kSamples, kP - 1, g_params.data(), tr) ==
+        Status::InvalidArgument);
+  g_inputs[17] = Vec2(gpsatt::test::kNaN, 0.0);
+  CHECK(g_gram.accumulate_gram(g_fit, kSamples, kP, g_params.data(), tr) == Status::NotFinite);
+  CHECK(g_rows.accumulate(g_fit, kSamples, kP, g_params.data(), tr) == Status::NotFinite);
+}
+
+TEST(LmGram, ATrainingThroughTheGramPassFollowsTheRowPass) {
+  static LevenbergMarquardt<Fit, kP> with_rows;
+  static LevenbergMarquardt<Fit, kP> with_gram;
+  // No validation samples: 40 iterations each, no validation stop.
+  CHECK(g_fit.configure(kHidden, g_inputs.data(), g_targets.data(), kSamples, 0) == Status::Ok);
+  LmSettings s;
+  s.max_iterations = 40;
+  CHECK(with_rows.start(&g_fit, g_params.data(), s) == Status::Ok);
+  s.gram_accumulation = true;
+  CHECK(with_gram.start(&g_fit, g_params.data(), s) == Status::Ok);
+  const double before = with_rows.training_mse();
+  CHECK(with_rows.step(40) == LmState::IterationLimit);
+  CHECK(with_gram.step(40) == LmState::IterationLimit);
+  UNSIGNED_LONGS_EQUAL(with_rows.iterations(), with_gram.iterations());
+  CHECK(with_rows.training_mse() < 0.1 * before);
+  // The two runs differ by rounding only (measured: 1e-13 relative in the loss).
+  DOUBLES_EQUAL(with_rows.training_mse(), with_gram.training_mse(),
+                1e-8 * with_rows.training_mse());
+  for (std::size_t p = 0; p < kP; ++p) {
+    DOUBLES_EQUAL(with_rows.parameters()[p], with_gram.parameters()[p], 1e-6);
+  }
+}
