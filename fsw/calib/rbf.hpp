@@ -110,10 +110,6 @@ class RbfCg {
   // ad = (F^T F + lambda I) d over the training samples; false on a bad sample.
   template <class Fit>
   bool apply(const Fit* fit, const Rbf& model);
-  // fn(input, target) for each training pair of the fit, in sample order;
-  // false at the first pair the fit cannot give.
-  template <class Fit, class Fn>
-  static bool for_each_training_pair(const Fit* fit, Fn fn);
 
   LmState state_ = LmState::Idle;
   std::size_t iterations_ = 0;
@@ -143,7 +139,15 @@ Status RbfCg::start(const Fit* fit, Rbf* model, double ridge, std::size_t iterat
     r_[j] = 0.0;
   }
   double trace = 0.0;
-  const bool read = for_each_training_pair(fit, [&](const Vec2& in, const Vec2& target) {
+  for (std::size_t i = 0; i < fit->sample_count() && i < Fit::kMaxSamples; ++i) {
+    if (fit->is_validation(i)) {
+      continue;
+    }
+    Vec2 in;
+    Vec2 target;
+    if (fit->pair(i, &in, &target) != Status::Ok) {
+      return Status::Rejected;
+    }
     const Vec2 y = target - in;
     model->factors(in, &f_);
     for (std::size_t k = 0; k < k_count && k < Rbf::kMaxCentres; ++k) {
@@ -152,9 +156,6 @@ Status RbfCg::start(const Fit* fit, Rbf* model, double ridge, std::size_t iterat
       r_[2 * k + 1] += phi * y.y();
       trace += phi * phi;
     }
-  });
-  if (!read) {
-    return Status::Rejected;
   }
   lambda_ = ridge * trace / static_cast<double>(k_count);
   rr_ = {0.0, 0.0};
@@ -177,7 +178,15 @@ bool RbfCg::apply(const Fit* fit, const Rbf& model) {
   for (std::size_t j = 0; j < 2 * k_count && j < 2 * Rbf::kMaxCentres; ++j) {
     ad_[j] = lambda_ * d_[j];
   }
-  return for_each_training_pair(fit, [&](const Vec2& in, const Vec2&) {
+  for (std::size_t i = 0; i < fit->sample_count() && i < Fit::kMaxSamples; ++i) {
+    if (fit->is_validation(i)) {
+      continue;
+    }
+    Vec2 in;
+    Vec2 target;
+    if (fit->pair(i, &in, &target) != Status::Ok) {
+      return false;
+    }
     model.factors(in, &f_);
     double fx = 0.0;
     double fy = 0.0;
@@ -191,21 +200,6 @@ bool RbfCg::apply(const Fit* fit, const Rbf& model) {
       ad_[2 * k] += phi * fx;
       ad_[2 * k + 1] += phi * fy;
     }
-  });
-}
-
-template <class Fit, class Fn>
-bool RbfCg::for_each_training_pair(const Fit* fit, Fn fn) {
-  for (std::size_t i = 0; i < fit->sample_count() && i < Fit::kMaxSamples; ++i) {
-    if (fit->is_validation(i)) {
-      continue;
-    }
-    Vec2 in;
-    Vec2 target;
-    if (fit->pair(i, &in, &target) != Status::Ok) {
-      return false;
-    }
-    fn(in, target);
   }
   return true;
 }
