@@ -85,16 +85,7 @@ class LmNormalEquations {
         }
       }
     }
-    double g2 = 0.0;
-    for (std::size_t p = 0; p < n && p < NP; ++p) {
-      diagonal_[p] = packed_[packed_index(p, p)];
-      g2 += gradient_[p] * gradient_[p];
-    }
-    if (!std::isfinite(g2)) {
-      return Status::NotFinite;
-    }
-    gradient_norm_ = 2.0 * std::sqrt(g2) / static_cast<double>(train_residuals);
-    return Status::Ok;
+    return finish_pass(n, train_residuals);
   }
 
   // The same results through the 2-H-2 network's structure (a Model with
@@ -161,16 +152,7 @@ class LmNormalEquations {
     }
     gradient_[5 * h] = gx[4 * h];
     gradient_[5 * h + 1] = gy[4 * h];
-    double g2 = 0.0;
-    for (std::size_t p = 0; p < n; ++p) {
-      diagonal_[p] = packed_[packed_index(p, p)];
-      g2 += gradient_[p] * gradient_[p];
-    }
-    if (!std::isfinite(g2)) {
-      return Status::NotFinite;
-    }
-    gradient_norm_ = 2.0 * std::sqrt(g2) / static_cast<double>(train_residuals);
-    return Status::Ok;
+    return finish_pass(n, train_residuals);
   }
 
   Status sum_of_squares(const Model& model, std::size_t samples, const double* params,
@@ -208,6 +190,20 @@ class LmNormalEquations {
   double gradient_norm() const { return gradient_norm_; }
 
  private:
+  // The end of both passes: diag(J^T J) kept aside, the mse gradient's norm.
+  Status finish_pass(std::size_t n, std::size_t train_residuals) {
+    double g2 = 0.0;
+    for (std::size_t p = 0; p < n && p < NP; ++p) {
+      diagonal_[p] = packed_[packed_index(p, p)];
+      g2 += gradient_[p] * gradient_[p];
+    }
+    if (!std::isfinite(g2)) {
+      return Status::NotFinite;
+    }
+    gradient_norm_ = 2.0 * std::sqrt(g2) / static_cast<double>(train_residuals);
+    return Status::Ok;
+  }
+
   // G (rows < 4H + 1 of packed_) into J^T J (5H + 2 rows), in place, from
   // the last row up. Parameter p is hidden (p < 3H: v index p, unit j(p)),
   // or of output o: W2(o, j) (v index 3H + j) or b2(o) (v index 4H).
