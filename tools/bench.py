@@ -145,9 +145,13 @@ def run_scipy(net, p0, method, target, cap_s):
         status = "stopped by scipy: " + res.message
     except Budget:
         status = "stopped at the CPU cap"
+    except (np.linalg.LinAlgError, ValueError, FloatingPointError) as e:
+        # A solver that fails (TRF's SVD on a Jacobian gone singular near an
+        # exact fit) is a result: its trace up to the failure stands.
+        status = "failed: %s" % e
     total = time.process_time() - t0
     reach = next((c for c, m in trace if m <= target), None)
-    best = min(m for _, m in trace)
+    best = min((m for _, m in trace), default=float("nan"))
     return {"method": method, "evaluations": len(trace), "nfev": nfev, "njev": njev,
             "status": status, "cpu_s": total, "best_mse": best,
             "cpu_to_target_s": reach, "trace": trace}

@@ -94,7 +94,8 @@ r = b["results"][0]
 check(r["initial_mse_relative_difference"] < 1e-9,
       "numpy's network has the flight's initial mse (%.1e)" % r["initial_mse_relative_difference"])
 check(r["lm"]["best_mse"] < r["initial_mse"] and r["trf"]["best_mse"] < r["initial_mse"],
-      "MINPACK LM and TRF both lower the loss")
+      "MINPACK LM and TRF both lower the loss (before any failure: %s; %s)"
+      % (r["lm"]["status"], r["trf"]["status"]))
 check(r["lm"]["mse_at_flight_cpu"] is not None, "MINPACK's loss at the flight's CPU time recorded")
 check(r["lm"]["cpu_to_target_s"] is None or r["lm"]["ratio_to_flight"] > 0,
       "a reached target has its ratio")
