@@ -413,6 +413,8 @@ TEST(Calibrator, RadialBasisTrainingInBoundedSlicesRemovesMostOfTheDistortion) {
   UNSIGNED_LONGS_EQUAL(kSamples / 5, rep.validation_samples);
   CHECK(rep.solver_state == gpsatt::calib::LmState::IterationLimit);
   CHECK(rep.validation_mse < rep.identity_validation_mse);
+  UNSIGNED_LONGS_EQUAL(161, g_calibrator.active_rbf().size());  // the trained model is active
+  CHECK(g_calibrator.active_rbf().finite());
   const double after = mean_error(&g_calibrator, g_window, true);
   // Measured on the host: the mean LOS error falls from 11.2 to 0.048
   // arc-minutes (a factor 230, in 60 CG iterations); asserted at a factor 50.

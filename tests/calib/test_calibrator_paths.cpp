@@ -205,6 +205,21 @@ TEST(CalibratorPaths, ASourceThatGoesBadAfterTheIndexFailsTheSolverStart) {
   CHECK(g_cal.train(5) == TrainingProgress::Idle);
 }
 
+TEST(CalibratorPaths, ASourceThatGoesBadAfterTheIndexFailsTheRadialBasisStart) {
+  CalibratorParams p = params(0);
+  p.kind = gpsatt::calib::CalibratorKind::Rbf;
+  p.rbf_spacing = 0.25;
+  p.rbf_cg_iterations = 10;
+  CHECK(g_cal.configure(p) == Status::Ok);
+  CHECK(g_cal.set_epoch_attitude(0, Quat::Identity()) == Status::Ok);
+  g_window.refuse_after_ = kSamples;
+  const std::uint32_t rejected = g_cal.report().candidates_rejected;
+  CHECK(g_cal.begin_training(&g_window, false) == Status::Rejected);
+  CHECK(g_cal.report().last_rejection == CandidateRejection::SolverFailed);
+  UNSIGNED_LONGS_EQUAL(rejected + 1, g_cal.report().candidates_rejected);
+  CHECK_FALSE(g_cal.training());
+}
+
 TEST(CalibratorPaths, WithoutAValidationSubsetTheTrainingMseJudgesTheCandidate) {
   configure(0);
   CHECK(g_cal.begin_training(&g_window, false) == Status::Ok);

@@ -151,6 +151,10 @@ TEST(Rbf, TheLatticeHasTheCentreCountsOfTheOfflineFits) {
     DOUBLES_EQUAL(std::round(z.x() / 0.1), z.x() / 0.1, 1e-9);
     DOUBLES_EQUAL(std::round(z.y() / 0.1), z.y() / 0.1, 1e-9);
   }
+  // Past the lattice: the origin, never a read beyond it.
+  CHECK(g_model.centre(g_model.size()) == Vec2::Zero());
+  CHECK(g_model.centre(100000) == Vec2::Zero());
+  CHECK(g_model.centre(g_model.size() - 1) != Vec2::Zero());
 }
 
 TEST(Rbf, RefusesSpacingsOutsideTheCapacityOrNotFinite) {
