@@ -65,7 +65,7 @@ Status FlightModule::init(hal::Link* uplink, hal::Link* downlink, TickSource tic
   if (scheduler_.configure(sp, ticks != nullptr ? ticks : &no_ticks, tick_context) != Status::Ok) {
     return Status::InvalidArgument;
   }
-  scheduler_.reset_epoch();  // a fresh run: the next epoch is the first
+  scheduler_.power_on();  // a fresh run: the next epoch is the first, counters from zero
   if (scheduler_.stage_count() == 0 &&
       scheduler_.set_stages(kStageTable, kStageCount) != Status::Ok) {
     return Status::InvalidArgument;

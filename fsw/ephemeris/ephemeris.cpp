@@ -219,6 +219,7 @@ bool EphemerisStore::has(std::uint8_t prn) const {
 
 void EphemerisStore::clear() {
   valid_.fill(false);
+  counters_ = EphemerisCounters{};
 }
 
 }  // namespace gpsatt::ephemeris

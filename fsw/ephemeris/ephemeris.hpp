@@ -106,6 +106,7 @@ class EphemerisStore {
   [[nodiscard]] Status position(std::uint8_t prn, const GpsTime& t, SatelliteState* out);
 
   bool has(std::uint8_t prn) const;
+  // Forgets every set and zeroes the counters (the module's power-on).
   void clear();
   const EphemerisCounters& counters() const { return counters_; }
 

@@ -118,6 +118,14 @@ class Scheduler {
 
   // Forgets the previous tag (the next epoch is First), e.g. after a restart.
   void reset_epoch() { have_last_ = false; }
+  // A power-on: reset_epoch(), and every counter, stage statistic and the
+  // latest report back to zero (the stage table stays).
+  void power_on() {
+    reset_epoch();
+    stats_ = {};
+    report_ = {};
+    counters_ = {};
+  }
 
   std::size_t stage_count() const { return n_stages_; }
   const StageSpec& stage(std::size_t i) const;

@@ -1,3 +1,4 @@
+#include "fsw/app/convert.hpp"
 #include "fsw/app/flight_module.hpp"
 #include "hal/codec.hpp"
 #include "hal/decoder.hpp"
@@ -391,6 +392,45 @@ TEST(FlightModule, AnEphemerisTheStoreRefusesRaisesEphemerisMissingWithThePrn) {
   DOUBLES_EQUAL(7.0, e.args[0], 0.0);
 }
 
+// A NAVIGATION that puts the receiver on a satellite: that channel's
+// reference LOS cannot be formed (no direction from a point to itself), so
+// the channel is counted and left out; its neighbour, without ephemeris, is
+// left out for its own reason.
+TEST(FlightModule, AReceiverOnTheSatelliteGivesNoReferenceLos) {
+  put_inertial_epoch();
+  hal::Ephemeris eph;
+  eph.time = at(0);
+  eph.prn = 1;
+  eph.iode = 5;
+  eph.toe_week = 1134;
+  eph.toe_s = 0.0;
+  eph.sqrt_a = 5153.6;
+  eph.e = 0.01;
+  eph.i0 = 0.96;
+  eph.m0 = 0.4;
+  CHECK(g_up.put(eph));
+  // Where the store puts PRN 1 at t = 300 s (ECEF): the receiver's fix.
+  static gpsatt::ephemeris::EphemerisStore store;  // static: the targets' test stacks are small
+  gpsatt::ephemeris::EphemerisStoreParams sp;
+  sp.max_age_s = g_module.params().ephemeris_max_age_s;
+  CHECK(store.configure(sp) == Status::Ok);
+  CHECK(store.update(gpsatt::app::to_elements(eph)) == Status::Ok);
+  gpsatt::ephemeris::SatelliteState sat;
+  CHECK(store.position(1, gpsatt::app::to_gps_time(at(300)), &sat) == Status::Ok);
+  hal::Navigation nav;
+  nav.time = at(300);
+  nav.valid = hal::kNavPositionValid | hal::kNavVelocityValid;
+  nav.position_m = {sat.r_ecef.x(), sat.r_ecef.y(), sat.r_ecef.z()};
+  CHECK(g_up.put(nav));
+  CHECK(g_up.put(measurement(300, hal::kChannelTracking | hal::kChannelAmbiguityResolved)));
+  CHECK(run_to_end());
+  UNSIGNED_LONGS_EQUAL(1, g_module.ephemerides().counters().accepted);
+  const gpsatt::app::MeasureCounters& m = g_module.counters().measure;
+  UNSIGNED_LONGS_EQUAL(1, m.channels_no_reference);  // PRN 1
+  UNSIGNED_LONGS_EQUAL(1, m.channels_no_ephemeris);  // PRN 2
+  UNSIGNED_LONGS_EQUAL(0, g_module.last_frame().channels.n_usable);
+}
+
 TEST(FlightModule, AMeasurementOffTheFrameBoundaryIsRefusedAndCounted) {
   CHECK(g_up.put(measurement(300, 0)));
   CHECK(g_up.put(measurement(400, 0)));  // 100 s later: not a frame boundary
@@ -422,6 +462,33 @@ TEST(FlightModule, AFrameOverItsBudgetRaisesFrameOverrunWithItsTime) {
   UNSIGNED_LONGS_EQUAL(1, e.n_args);
   DOUBLES_EQUAL(static_cast<double>(g_module.schedule().report().frame_ticks), e.args[0], 0.0);
   CHECK(e.args[0] > static_cast<double>(gpsatt::app::kFrameBudgetUs));
+}
+
+// init() is the power-on: what the HEALTH packet reports starts from zero
+// (the module's own counters, the ephemeris store's, the scheduler's and its
+// stage statistics), not from the run before.
+TEST(FlightModule, APowerOnStartsEveryCounterFromZero) {
+  static std::uint64_t now = 0;
+  CHECK(g_module.init(&g_up, &g_down, &racing_ticks, &now) == Status::Ok);
+  hal::Ephemeris eph;
+  eph.time = at(0);
+  eph.prn = 7;
+  eph.health = 1;  // counted unhealthy
+  eph.toe_week = 1134;
+  eph.sqrt_a = 5153.6;
+  CHECK(g_up.put(eph));
+  CHECK(g_up.put(measurement(300, 0)));
+  CHECK(run_to_end());
+  CHECK(g_module.schedule().counters().overruns == 1);
+  CHECK(g_module.ephemerides().counters().unhealthy == 1);
+  CHECK(g_module.schedule().counters().frames == 1);
+  CHECK(g_module.schedule().stats(0).runs > 0);
+  CHECK(gpsatt::test::start_module());
+  UNSIGNED_LONGS_EQUAL(0, g_module.schedule().counters().overruns);
+  UNSIGNED_LONGS_EQUAL(0, g_module.schedule().counters().frames);
+  UNSIGNED_LONGS_EQUAL(0, g_module.schedule().stats(0).runs);
+  UNSIGNED_LONGS_EQUAL(0, g_module.ephemerides().counters().unhealthy);
+  UNSIGNED_LONGS_EQUAL(0, g_module.counters().frames);
 }
 
 // ------------------------------------------------------------ telecommands
@@ -462,6 +529,27 @@ TEST(FlightModule, AChangeOfFormatIsCountedAndFormatTwoIsUnsupported) {
   CHECK_EQUAL(1, events_of(hal::EventId::MeasurementFormatUnsupported, &last));
   DOUBLES_EQUAL(2.0, last.args[0], 0.0);
   UNSIGNED_LONGS_EQUAL(4, g_module.counters().epochs_unusable);
+}
+
+// Format 1 (hal/ICD.md 3.1): a channel whose single differences are not
+// resolved is not used, however well its antennas track; the channel beside
+// it, resolved, goes on to the next check (no ephemeris here), and no
+// baseline is counted excluded (the channel is refused as a whole).
+TEST(FlightModule, AFormatOneChannelWithoutItsResolvedFlagIsNotTracking) {
+  put_epoch_and_navigation();
+  g_m = measurement(0, 0);
+  g_m.format = hal::kFormatSingleDifferences;
+  for (std::size_t c = 0; c < g_m.n_channels; ++c) {
+    g_m.channels[c].antenna_status.fill(hal::kAntennaTracking);
+  }
+  g_m.channels[0].flags = 0;                                 // PRN 1: not resolved
+  g_m.channels[1].flags = hal::kChannelAmbiguityResolved;   // PRN 2: resolved
+  CHECK(g_up.put(g_m));
+  CHECK(run_to_end());
+  const gpsatt::app::MeasureCounters& m = g_module.counters().measure;
+  UNSIGNED_LONGS_EQUAL(1, m.channels_not_tracking);
+  UNSIGNED_LONGS_EQUAL(1, m.channels_no_ephemeris);
+  UNSIGNED_LONGS_EQUAL(0, m.baselines_excluded);
 }
 
 TEST(FlightModule, APowerOnForgetsTheFormatSeenBefore) {

@@ -407,6 +407,47 @@ TEST(CalibrationController, KnownModeRetrainingThatCannotBeatTheActiveNetworkCol
   UNSIGNED_LONGS_EQUAL(1, g_ctl.machine().counters().trainings_failed);
 }
 
+// The unknown mode's side of the same exit: the ground calibrates in the
+// known mode, then switches the module to the unknown mode. The first outer
+// iteration of the on-board calibration cannot beat the ground's network:
+// that fails the calibration (it does not end it, as a later outer
+// iteration that does not improve would): a fresh window is collected, the
+// ground's network still correcting.
+TEST(CalibrationController, AnUnknownModeCalibrationThatCannotBeatTheActiveNetworkCollectsAgain) {
+  CHECK(g_ctl.configure(small_params(CalibrationMode::Known)) == Status::Ok);
+  (void)run_frames(10.0 * kArcmin, Vec3::Zero(), true, 60);
+  CHECK_TRUE(g_ctl.calibrator().report().active);
+  const std::uint32_t failed_before = g_ctl.machine().counters().trainings_failed;
+  CHECK(g_ctl.set_calibration_mode(CalibrationMode::Unknown) == Status::Ok);  // restarts
+  // The same field under a noise far above it: nothing a new network learns
+  // from this window generalises better than the ground's network.
+  Lcg noise{5};
+  const auto noisy = [&noise](EpochObservation* o) {
+    for (std::size_t c = 0; c < o->n; ++c) {
+      const Vec3 w(noise.next() - 0.5, noise.next() - 0.5, noise.next() - 0.5);
+      o->channels[c].raw = (o->channels[c].raw + (60.0 * kArcmin * w).cross(o->channels[c].raw))
+                               .normalized();
+    }
+  };
+  FrameOutcome last = frames_until_window_full(10.0 * kArcmin, Vec3::Zero(), false,
+                                               [&](int, EpochObservation* o) { noisy(o); });
+  Lcg g{99};
+  EpochObservation obs;
+  for (int k = 0; k < 20 && !last.training_failed && !last.converged; ++k) {
+    make_epoch(100 + k, &g, 10.0 * kArcmin, Vec3::Zero(), false, &obs);
+    noisy(&obs);
+    g_ctl.run_frame(obs, &last);
+  }
+  CHECK_TRUE(last.training_failed);
+  CHECK_FALSE(last.converged);
+  CHECK(last.rejection == calib::CandidateRejection::NoImprovement);
+  UNSIGNED_LONGS_EQUAL(1, g_ctl.report().outer_iteration);
+  CHECK(g_ctl.mode() == Mode::Collect);
+  UNSIGNED_LONGS_EQUAL(0, g_ctl.window().size());
+  CHECK_TRUE(g_ctl.calibrator().report().active);
+  UNSIGNED_LONGS_EQUAL(failed_before + 1, g_ctl.machine().counters().trainings_failed);
+}
+
 TEST(CalibrationController, TheRadialBasisOptionCalibratesInBothModesInBoundedFrames) {
   for (const CalibrationMode mode : {CalibrationMode::Known, CalibrationMode::Unknown}) {
     ControllerParams p = small_params(mode);
