@@ -157,6 +157,9 @@ class WindowFit {
 
   // The stereographic input and target of usable sample i.
   Status pair(std::size_t i, Vec2* input, Vec2* target) const;
+  // The source sample usable sample i was taken from (WindowSource index);
+  // kMaxSamples when i is not a usable sample.
+  std::size_t source_index(std::size_t i) const { return i < count_ ? index_[i] : kMaxSamples; }
 
  private:
   friend class Calibrator;

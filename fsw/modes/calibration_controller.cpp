@@ -53,8 +53,8 @@ Status CalibrationController::WindowView::sample(std::size_t i, calib::WindowSam
   if (buffer_ == nullptr || out == nullptr) {
     return Status::NotReady;
   }
-  const std::size_t e = i / cap::kMaxChannels;
-  const std::size_t c = i % cap::kMaxChannels;
+  const std::size_t e = epoch_of(i);
+  const std::size_t c = channel_of(i);
   if (e >= buffer_->size()) {
     return Status::OutOfRange;
   }

@@ -121,6 +121,9 @@ class CalibrationController {
     void attach(const phase_buffer::PhaseBuffer* b) { buffer_ = b; }
     std::size_t size() const override;
     Status sample(std::size_t i, calib::WindowSample* out) const override;
+    // Sample i is channel i % kMaxChannels of window epoch i / kMaxChannels.
+    static constexpr std::size_t epoch_of(std::size_t i) { return i / cap::kMaxChannels; }
+    static constexpr std::size_t channel_of(std::size_t i) { return i % cap::kMaxChannels; }
 
    private:
     const phase_buffer::PhaseBuffer* buffer_ = nullptr;

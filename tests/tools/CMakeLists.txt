@@ -44,3 +44,8 @@ if(GPSATT_HOST_PROGRAMS AND TARGET gpsatt-bench)
                                     --work ${CMAKE_CURRENT_BINARY_DIR}/bench_smoke)
   set_tests_properties(bench_smoke PROPERTIES LABELS "integration;host" TIMEOUT 300)
 endif()
+
+# tools/faults_campaign.py report (tools/gpsatt faults, docs/faults.md) on a synthetic
+# campaign whose answers are known: detection, training screening, p95 ratio, reset checks.
+add_test(NAME faults_report COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_faults_report.py)
+set_tests_properties(faults_report PROPERTIES LABELS "host")

@@ -90,8 +90,18 @@ std::string dump_calibration(const std::string& dir, const FlightModule& m) {
   if (!set) {
     return set_path + ": " + std::strerror(errno != 0 ? errno : EIO);
   }
+  // Where each sample came from: the window epoch's time and the PRN (the
+  // fault campaign checks them against faults.csv, docs/faults.md).
+  const std::string origin_path = dir + "/training_origin.csv";
+  std::ofstream origin(origin_path);
+  if (!origin) {
+    return origin_path + ": " + std::strerror(errno != 0 ? errno : EIO);
+  }
   set << "sample,validation,in_x,in_y,target_x,target_y\n";
   set.precision(17);
+  origin << "sample,window_epoch,t_gps_s,prn\n";
+  origin.precision(17);
+  const gpsatt::phase_buffer::PhaseBuffer& window = m.calibration().window();
   for (std::size_t i = 0; i < fit.sample_count(); ++i) {
     gpsatt::Vec2 in;
     gpsatt::Vec2 tgt;
@@ -100,10 +110,22 @@ std::string dump_calibration(const std::string& dir, const FlightModule& m) {
     }
     set << i << ',' << (fit.is_validation(i) ? 1 : 0) << ',' << in.x() << ',' << in.y() << ','
         << tgt.x() << ',' << tgt.y() << '\n';
+    using View = gpsatt::modes::CalibrationController::WindowView;
+    const std::size_t j = fit.source_index(i);
+    const std::size_t e = View::epoch_of(j);
+    const std::size_t ch = View::channel_of(j);
+    if (e < window.size() && ch < window.epoch(e).n_entries) {
+      origin << i << ',' << e << ',' << window.epoch(e).t_s << ','
+             << static_cast<int>(window.entry(e, ch).prn) << '\n';
+    }
   }
   set.close();
+  origin.close();
   if (!set) {
     return set_path + ": " + std::strerror(errno != 0 ? errno : EIO);
+  }
+  if (!origin) {
+    return origin_path + ": " + std::strerror(errno != 0 ? errno : EIO);
   }
   if (c.kind() == gpsatt::calib::CalibratorKind::Rbf) {
     const std::string r_path = dir + "/rbf.csv";
