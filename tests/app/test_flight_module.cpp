@@ -74,6 +74,22 @@ void put_epoch_and_navigation() {
   CHECK(g_up.put(nav));
 }
 
+// A broadcast set at t = 0 (week 1134, toe 0): a GPS-like orbit.
+hal::Ephemeris ephemeris_at0(std::uint8_t prn, std::uint8_t health) {
+  hal::Ephemeris eph;
+  eph.time = at(0);
+  eph.prn = prn;
+  eph.health = health;
+  eph.iode = 5;
+  eph.toe_week = 1134;
+  eph.toe_s = 0.0;
+  eph.sqrt_a = 5153.6;
+  eph.e = 0.01;
+  eph.i0 = 0.96;
+  eph.m0 = 0.4;
+  return eph;
+}
+
 }  // namespace
 
 // clang-format off
@@ -373,15 +389,8 @@ TEST(FlightModule, AKnownModeReferenceOfAnotherEpochIsCountedUnused) {
 }
 
 TEST(FlightModule, AnEphemerisTheStoreRefusesRaisesEphemerisMissingWithThePrn) {
-  hal::Ephemeris eph;
-  eph.time = at(0);
-  eph.prn = 7;
-  eph.health = 1;  // unhealthy: the decoder passes it, the store does not keep it
-  eph.toe_week = 1134;
-  eph.sqrt_a = 5153.6;
-  eph.e = 0.01;
-  eph.i0 = 0.96;
-  CHECK(g_up.put(eph));
+  // Unhealthy: the decoder passes it, the store does not keep it.
+  CHECK(g_up.put(ephemeris_at0(7, 1)));
   CHECK(run_to_end());
   UNSIGNED_LONGS_EQUAL(1, g_module.decoder().accepted(hal::Apid::Ephemeris));
   UNSIGNED_LONGS_EQUAL(1, g_module.ephemerides().counters().unhealthy);
@@ -398,16 +407,7 @@ TEST(FlightModule, AnEphemerisTheStoreRefusesRaisesEphemerisMissingWithThePrn) {
 // left out for its own reason.
 TEST(FlightModule, AReceiverOnTheSatelliteGivesNoReferenceLos) {
   put_inertial_epoch();
-  hal::Ephemeris eph;
-  eph.time = at(0);
-  eph.prn = 1;
-  eph.iode = 5;
-  eph.toe_week = 1134;
-  eph.toe_s = 0.0;
-  eph.sqrt_a = 5153.6;
-  eph.e = 0.01;
-  eph.i0 = 0.96;
-  eph.m0 = 0.4;
+  const hal::Ephemeris eph = ephemeris_at0(1, 0);
   CHECK(g_up.put(eph));
   // Where the store puts PRN 1 at t = 300 s (ECEF): the receiver's fix.
   static gpsatt::ephemeris::EphemerisStore store;  // static: the targets' test stacks are small
@@ -470,13 +470,7 @@ TEST(FlightModule, AFrameOverItsBudgetRaisesFrameOverrunWithItsTime) {
 TEST(FlightModule, APowerOnStartsEveryCounterFromZero) {
   static std::uint64_t now = 0;
   CHECK(g_module.init(&g_up, &g_down, &racing_ticks, &now) == Status::Ok);
-  hal::Ephemeris eph;
-  eph.time = at(0);
-  eph.prn = 7;
-  eph.health = 1;  // counted unhealthy
-  eph.toe_week = 1134;
-  eph.sqrt_a = 5153.6;
-  CHECK(g_up.put(eph));
+  CHECK(g_up.put(ephemeris_at0(7, 1)));  // counted unhealthy
   CHECK(g_up.put(measurement(300, 0)));
   CHECK(run_to_end());
   CHECK(g_module.schedule().counters().overruns == 1);
