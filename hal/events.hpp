@@ -44,6 +44,9 @@ enum class EventId : std::uint16_t {
   InertialEpochMissing = 21,
   BaselinesExcluded = 22,
   MeasurementFormatUnsupported = 23,
+  NvRestored = 24,
+  NvRecordRefused = 25,
+  NvWriteFailed = 26,
 };
 
 // One numeric argument: what it is and its unit (or, for a code, the table
@@ -119,6 +122,15 @@ inline constexpr EventSpec kEventTable[] = {
        {"baselines left", event_unit::kCount}}}},
     {EventId::MeasurementFormatUnsupported, "MEASUREMENT format not supported by the flight module: epoch not processed",
      Severity::Warning, {{{"format", "hal/ICD.md 3.1 code"}}}},
+    {EventId::NvRestored, "restored from the non-volatile store", Severity::Info,
+     {{{"window epochs", event_unit::kCount},
+       {"calibration in force", "0 none, 1 a network, 2 the identity"},
+       {"mode", "0 COLLECT, 1 TRAIN, 2 CORRECT"}}}},
+    {EventId::NvRecordRefused, "non-volatile record refused: not used", Severity::Warning,
+     {{{"record", "id, docs/faults.md (0: the whole store)"},
+       {"status", "hal::NvStatus code, hal/nv_store.hpp"}}}},
+    {EventId::NvWriteFailed, "non-volatile record not written", Severity::Error,
+     {{{"record", "id, docs/faults.md"}, {"status", "hal::NvStatus code, hal/nv_store.hpp"}}}},
 };
 // clang-format on
 

@@ -31,6 +31,7 @@ constexpr const char* kLos = "los stage (LosCounters, los::count)";
 constexpr const char* kEphemeris = "ephemeris store (EphemerisCounters)";
 constexpr const char* kWindow = "calibration window (PhaseBufferCounters)";
 constexpr const char* kController = "calibration controller (ModeCounters, ControllerReport)";
+constexpr const char* kNv = "non-volatile store (NvCounters)";
 
 // clang-format off
 constexpr HealthFieldSpec kHealthTable[] = {
@@ -156,6 +157,11 @@ constexpr HealthFieldSpec kHealthTable[] = {
     {F::ModeRefused, "mode_refused", kCount, kController, "mode events that do not apply in the current mode"},
     {F::CalLmIterations, "cal_lm_iterations", kIterations, kController, "LM iterations of every training of this calibration"},
     {F::CalFramesTraining, "cal_frames_training", kFrames, kController, "frames spent in TRAIN in this calibration"},
+    {F::NvCommits, "nv_commits", kCount, kNv, "records written to the store"},
+    {F::NvWriteFailures, "nv_write_failures", kCount, kNv, "record writes the store refused (NvWriteFailed)"},
+    {F::NvBytesWritten, "nv_bytes_written", kBytes, kNv, "payload bytes of the records written"},
+    {F::NvRecordsRefused, "nv_records_refused", kCount, kNv, "records refused at boot: corrupt, foreign or unreadable (NvRecordRefused)"},
+    {F::NvEpochsRestored, "nv_epochs_restored", kEpochs, kNv, "window epochs restored at boot"},
 };
 // clang-format on
 

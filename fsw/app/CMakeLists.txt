@@ -25,7 +25,9 @@ target_sources(gpsatt_fsw PRIVATE
   stage_correct.cpp
   stage_telemetry.cpp
   health.cpp
-  housekeeping.cpp)
+  housekeeping.cpp
+  nv_restore.cpp
+  nv_save.cpp)
 
 if(COMMAND gpsatt_target_flight_image)
   add_library(gpsatt_app_image STATIC target_main.cpp target_ticks.cpp)

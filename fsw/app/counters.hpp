@@ -23,6 +23,15 @@ struct MeasureCounters {
   std::uint32_t format_changes = 0;        // a packet of another format than the previous one
 };
 
+// The non-volatile store's (fsw/app/nv_save.cpp, nv_restore.cpp).
+struct NvCounters {
+  std::uint32_t commits = 0;          // records written
+  std::uint32_t write_failures = 0;   // a write the store refused (NvWriteFailed)
+  std::uint32_t bytes_written = 0;    // payload bytes of the records written
+  std::uint32_t records_refused = 0;  // at boot: corrupt, foreign, unreadable (NvRecordRefused)
+  std::uint32_t epochs_restored = 0;  // window epochs restored at boot
+};
+
 struct ModuleCounters {
   std::uint32_t frames = 0;
   std::uint32_t epochs_refused = 0;  // duplicated, backwards or off the frame boundary
@@ -38,6 +47,7 @@ struct ModuleCounters {
   std::uint32_t commands_accepted = 0;
   std::uint32_t commands_refused = 0;
   std::uint32_t attitude_references = 0;
+  NvCounters nv{};
 };
 
 }  // namespace gpsatt::app

@@ -74,6 +74,9 @@ Status FlightModule::init(hal::Link* uplink, hal::Link* downlink, TickSource tic
   housekeeping_.reset();
   counters_ = ModuleCounters{};
   history_ = TrackHistory{};  // no packet before this one
+  nv_attached_ = false;       // attach_nv() again after init()
+  nv_boot_ = NvBootReport{};
+  nv_boot_pending_ = false;
   initialised_ = true;
   boot_pending_ = true;  // raised with the first packet's time: the module has no clock before
   return Status::Ok;
@@ -132,6 +135,10 @@ void FlightModule::dispatch(const hal::Packet& p, StepResult* r) {
   if (boot_pending_) {
     boot_pending_ = false;
     tm_.event<hal::EventId::Boot>(hal::packet_time(p));  // counted if refused
+  }
+  if (nv_boot_pending_) {
+    nv_boot_pending_ = false;
+    raise_nv_boot_events(hal::packet_time(p));
   }
   switch (p.apid) {
     case hal::Apid::Navigation:

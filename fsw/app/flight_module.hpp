@@ -20,6 +20,7 @@
 #include "fsw/app/frame.hpp"
 #include "fsw/app/housekeeping.hpp"
 #include "fsw/app/inputs.hpp"
+#include "fsw/app/nv.hpp"
 #include "fsw/app/params.hpp"
 #include "fsw/ephemeris/ephemeris.hpp"
 #include "fsw/los/los.hpp"
@@ -28,6 +29,7 @@
 #include "fsw/telemetry/telemetry.hpp"
 #include "hal/decoder.hpp"
 #include "hal/link.hpp"
+#include "hal/nv_store.hpp"
 #include "hal/packets.hpp"
 
 #include <array>
@@ -61,6 +63,16 @@ class FlightModule {
   // Connects the links; NotReady if configure() has not succeeded.
   [[nodiscard]] Status init(hal::Link* uplink, hal::Link* downlink, TickSource ticks,
                             void* tick_context);
+
+  // Connects the non-volatile store's device (after init(); nv_restore.cpp,
+  // docs/faults.md) and restores what it holds: the ground's settings and
+  // inertial epoch, the ephemerides, the calibration in force (CORRECT) or
+  // the window collected so far (COLLECT). A record that is corrupt, foreign
+  // or unreadable is not used (NvRecordRefused with the first packet).
+  // NotConfigured (nothing restored, nothing saved) for a null device or
+  // one too small for the layout. Without it the module saves nothing.
+  [[nodiscard]] hal::NvStatus attach_nv(hal::NvDevice* device);
+  const NvBootReport& nv_boot() const { return nv_boot_; }
 
   // One bounded step (see the header comment).
   StepResult step();
@@ -98,6 +110,28 @@ class FlightModule {
   bool cmd_set_hidden_units(const hal::Telecommand& tc);
   bool cmd_set_inertial_epoch(const hal::Telecommand& tc);
 
+  // nv_restore.cpp, nv_save.cpp: the non-volatile store.
+  struct WindowMark {
+    bool valid = false;
+    std::size_t epochs = 0;
+    double first_t_s = 0.0;
+    double last_t_s = 0.0;
+  };
+  void restore_nv();
+  bool restore_table(std::uint8_t hidden);
+  void restore_window();
+  void restore_ephemerides();
+  void raise_nv_boot_events(const hal::GpsTime& t);
+  WindowMark window_mark() const;
+  void save_nv(const hal::GpsTime& t);  // at the end of the calibrate stage
+  void nv_commit_done(NvRecord r, hal::NvStatus s, std::size_t bytes, const hal::GpsTime& t);
+  bool table_in_force() const;
+  void encode_state(std::uint8_t* out) const;
+  std::size_t encode_active_table();
+  bool save_table(const hal::GpsTime& t);
+  bool save_window(const hal::GpsTime& t);
+  bool save_ephemerides(const hal::GpsTime& t);
+
   // pipeline.cpp: the major frame of an accepted epoch.
   void run_pipeline(const hal::Measurement& m, FrameData* frame);
   void account_epoch(const FrameData& frame);
@@ -122,6 +156,26 @@ class FlightModule {
   FrameData frame_{};     // the latest frame's record (static storage, see frame.hpp)
   std::array<std::uint8_t, kReadChunk> rx_{};
   ModuleCounters counters_{};
+
+  // The non-volatile store (nv_*.cpp) and what was last saved.
+  hal::NvStore nv_;
+  bool nv_attached_ = false;
+  bool nv_boot_pending_ = false;
+  NvBootReport nv_boot_{};
+  std::array<std::uint8_t, kNvStateBytes> nv_state_saved_{};
+  bool nv_state_saved_valid_ = false;
+  WindowMark nv_window_saved_{};
+  std::uint32_t nv_table_accepted_ = 0;  // the calibrator's candidates accepted at the last table save
+  bool nv_table_dirty_ = false;          // a table loaded by telecommand, not saved yet
+  bool nv_table_held_ = false;           // the table record holds the network in force
+  std::uint32_t nv_eph_accepted_ = 0;
+  std::uint32_t nv_eph_unhealthy_ = 0;
+  bool nv_eph_dirty_ = false;
+  // The table image (the store's record, the upload's and the download's):
+  // one decoded and one encoded copy, 6.5 KiB.
+  hal::TableSource table_source_ = hal::TableSource::KnownAttitude;
+  hal::TableImage table_{};
+  std::array<std::uint8_t, hal::kMaxTableImageBytes> table_bytes_{};
 };
 
 }  // namespace gpsatt::app

@@ -263,6 +263,16 @@ std::uint32_t health_value(hal::HealthField f, const HealthSources& s) {
       return s.cal_lm_iterations;
     case F::CalFramesTraining:
       return s.cal_frames_training;
+    case F::NvCommits:
+      return s.module.nv.commits;
+    case F::NvWriteFailures:
+      return s.module.nv.write_failures;
+    case F::NvBytesWritten:
+      return s.module.nv.bytes_written;
+    case F::NvRecordsRefused:
+      return s.module.nv.records_refused;
+    case F::NvEpochsRestored:
+      return s.module.nv.epochs_restored;
   }
   return 0;  // not reached: every field has its case
 }

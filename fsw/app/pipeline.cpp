@@ -43,6 +43,7 @@ void FlightModule::run_pipeline(const hal::Measurement& m, FrameData* frame) {
 
   s.begin_stage(stage_index(Stage::Calibrate));
   calibrate(frame->epoch, frame->channels, &controller_, &tm_);
+  save_nv(frame->epoch.time);  // the store's writes, timed with the calibration (nv_save.cpp)
   s.end_stage(stage_index(Stage::Calibrate), Status::Ok);
 
   if (frame->use == EpochUse::Usable) {

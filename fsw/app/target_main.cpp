@@ -20,8 +20,12 @@
 //   1 a link error while flying, or telemetry the downlink refused
 //   2 a bad command line or a file that cannot be opened
 //   3 the default parameter table refused (a programming error)
-//   4 the module refused init()
+//   4 the module refused init(), or the .nvstore region cannot hold the store
 //   5 an assertion failed (the handler counted it)
+// The non-volatile store (docs/faults.md, "NV in the flight module") is the
+// linker's .nvstore region (hal/nv_region.hpp), attached after init(): what
+// the last run left there is restored (a fresh QEMU region is all zero:
+// empty, nothing restored), and the module saves into it as it flies.
 // Progress (one line every 12 frames) and a closing summary go to the
 // semihosting console (SYS_WRITE0): no printf, so no stdio buffers on a heap.
 //
@@ -41,6 +45,8 @@
 #include "fsw/app/flight_module.hpp"
 #include "fsw/core/assert.hpp"
 #include "fsw/app/target_ticks.hpp"
+#include "hal/nv_region.hpp"
+#include "hal/nv_store.hpp"
 #include "hal/semihost_link.hpp"
 
 #include <array>
@@ -65,6 +71,7 @@ using gpsatt::hal::SemihostFileLink;
 FlightModule g_module;  // static storage (.bss): most of the image's RAM (docs/pil.md)
 SemihostFileLink g_uplink;
 SemihostFileLink g_downlink;
+gpsatt::hal::MemoryNvDevice g_nv{nullptr, 0};  // the .nvstore region, set in run()
 
 // --- console ----------------------------------------------------------------
 
@@ -266,6 +273,11 @@ int run(int argc, char** argv) {
   const gpsatt::app::TickSource ticks = kind != TickKind::None ? &clock_ticks_us : nullptr;
   if (g_module.init(uplink, &g_downlink, ticks, &g_clock) != gpsatt::Status::Ok) {
     return fail("flight module initialisation failed", "", kExitInit);
+  }
+  const gpsatt::hal::NvRegion region = gpsatt::hal::target_nv_region();
+  g_nv = gpsatt::hal::MemoryNvDevice(region.base, region.size);
+  if (g_module.attach_nv(&g_nv) != gpsatt::hal::NvStatus::Ok) {
+    return fail("the non-volatile region does not hold the store's layout", "", kExitInit);
   }
   g_line.text("gpsatt-fsw-target: ")
       .text(rx_name)

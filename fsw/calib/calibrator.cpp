@@ -321,6 +321,26 @@ TrainingProgress Calibrator::reject(CandidateRejection why) {
   return TrainingProgress::Rejected;
 }
 
+Status Calibrator::install(std::size_t hidden, const double* params, double validation_mse) {
+  if (!configured_ || training_ || params_.kind != CalibratorKind::Mlp) {
+    return Status::NotReady;
+  }
+  if (params == nullptr || hidden != active_.hidden()) {
+    return Status::InvalidArgument;
+  }
+  if (!std::isfinite(validation_mse)) {
+    return Status::NotFinite;
+  }
+  const Status s = active_.set_parameters(params, Mlp::parameter_count(hidden));
+  if (s != Status::Ok) {
+    return s;
+  }
+  has_active_ = true;
+  report_.active = true;
+  report_.active_validation_mse = validation_mse;
+  return Status::Ok;
+}
+
 void Calibrator::abort_training() {
   if (training_) {
     (void)reject(CandidateRejection::Aborted);  // the report carries it

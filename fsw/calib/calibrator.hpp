@@ -209,6 +209,15 @@ class Calibrator {
   // passes.
   TrainingProgress train(std::size_t budget);
 
+  // Installs a network as the active one without a training (the
+  // non-volatile store's table at boot, a TABLE_UPLOAD; fsw/app/nv_restore.cpp):
+  // the configured hidden count's 5 H + 2 parameters, and the validation mse
+  // it was accepted with (the bar the next candidate must beat). NotReady
+  // when not configured, while a training runs, or for the RBF model;
+  // InvalidArgument for another hidden count or a null vector; NotFinite
+  // for a parameter not finite. No change unless Ok.
+  Status install(std::size_t hidden, const double* params, double validation_mse);
+
   // Drops the training under way (the active network stays).
   void abort_training();
   bool training() const { return training_; }

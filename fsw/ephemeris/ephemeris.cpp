@@ -217,6 +217,14 @@ bool EphemerisStore::has(std::uint8_t prn) const {
   return prn >= 1 && prn <= cap::kMaxPrn && valid_[static_cast<std::size_t>(prn - 1)];
 }
 
+bool EphemerisStore::get(std::uint8_t prn, BroadcastElements* out) const {
+  if (!has(prn) || out == nullptr) {
+    return false;
+  }
+  *out = sets_[static_cast<std::size_t>(prn - 1)];
+  return true;
+}
+
 void EphemerisStore::clear() {
   valid_.fill(false);
   counters_ = EphemerisCounters{};

@@ -106,6 +106,9 @@ class EphemerisStore {
   [[nodiscard]] Status position(std::uint8_t prn, const GpsTime& t, SatelliteState* out);
 
   bool has(std::uint8_t prn) const;
+  // The stored set of a PRN (the non-volatile store saves them); false
+  // (and *out untouched) when there is none.
+  bool get(std::uint8_t prn, BroadcastElements* out) const;
   // Forgets every set and zeroes the counters (the module's power-on).
   void clear();
   const EphemerisCounters& counters() const { return counters_; }

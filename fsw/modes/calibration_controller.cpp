@@ -117,6 +117,48 @@ Status CalibrationController::set_hidden_units(std::size_t h) {
   return configure(p);
 }
 
+Status CalibrationController::install_network(std::size_t hidden, const double* params,
+                                              double validation_mse) {
+  if (!configured_ || machine_.mode() == Mode::Train) {
+    return Status::NotReady;
+  }
+  return calibrator_.install(hidden, params, validation_mse);
+}
+
+Status CalibrationController::enter_correct(bool identity, const TrainedFigures& f) {
+  if (!configured_ || machine_.mode() == Mode::Train ||
+      (!identity && !calibrator_.report().active)) {
+    return Status::NotReady;
+  }
+  if (machine_.calibration_loaded() != Status::Ok) {
+    return Status::NotReady;  // in TRAIN: excluded above
+  }
+  identity_accepted_ = identity;
+  report_.mode = machine_.mode();
+  report_.loss = f.loss;
+  report_.validation_loss = f.validation_loss;
+  report_.lm_iterations = f.lm_iterations;
+  report_.outer_iteration = f.outer_iterations;
+  return Status::Ok;
+}
+
+Status CalibrationController::restore_epoch(double t_s, const std::array<double, 4>& q_ref,
+                                            std::uint8_t flags) {
+  if (!configured_ || machine_.mode() != Mode::Collect) {
+    return Status::NotReady;
+  }
+  const Status s = window_.restore_epoch(t_s, q_ref, flags);
+  report_.window_epochs = static_cast<std::uint16_t>(window_.size());
+  return s;
+}
+
+Status CalibrationController::restore_entry(const phase_buffer::Entry& e) {
+  if (!configured_ || machine_.mode() != Mode::Collect) {
+    return Status::NotReady;
+  }
+  return window_.restore_entry(e);
+}
+
 Status CalibrationController::correct(const Vec3& raw, Vec3* cal) {
   return calibrator_.correct(raw, cal);
 }

@@ -142,6 +142,26 @@ class CalibrationController {
   [[nodiscard]] Status set_calibration_mode(CalibrationMode s);
   [[nodiscard]] Status set_hidden_units(std::size_t h);
 
+  // The non-volatile store's restore at boot and the table upload
+  // (fsw/app/nv_restore.cpp), never while a training runs (NotReady):
+  // install_network makes a network the active one (Calibrator::install;
+  // the mode stays); enter_correct puts the calibration in force without a
+  // training (CORRECT; the identity when `identity`), the report carrying
+  // the figures it was trained with; restore_epoch / restore_entry append
+  // the window as stored (PhaseBuffer::restore_epoch), in COLLECT only.
+  [[nodiscard]] Status install_network(std::size_t hidden, const double* params,
+                                       double validation_mse);
+  struct TrainedFigures {
+    double loss = 0.0;
+    double validation_loss = 0.0;
+    std::uint32_t lm_iterations = 0;
+    std::uint16_t outer_iterations = 0;
+  };
+  [[nodiscard]] Status enter_correct(bool identity, const TrainedFigures& f);
+  [[nodiscard]] Status restore_epoch(double t_s, const std::array<double, 4>& q_ref,
+                                     std::uint8_t flags);
+  [[nodiscard]] Status restore_entry(const phase_buffer::Entry& e);
+
   // The calibrated LOS (the identity until a network is active).
   [[nodiscard]] Status correct(const Vec3& raw, Vec3* cal);
   // A calibration is in force: a trained network, or the identity when the

@@ -39,6 +39,15 @@ Status ModeMachine::training_finished(Training result) {
   return Status::Ok;
 }
 
+Status ModeMachine::calibration_loaded() {
+  if (mode_ == Mode::Train) {
+    ++counters_.refused;
+    return Status::Rejected;
+  }
+  go(Mode::Correct);
+  return Status::Ok;
+}
+
 void ModeMachine::restart() {
   ++counters_.restarts;
   go(Mode::Collect);

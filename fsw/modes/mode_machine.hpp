@@ -47,6 +47,10 @@ class ModeMachine {
   // TRAIN -> CORRECT (succeeded) or COLLECT (failed). Refused outside TRAIN.
   Status training_finished(Training result);
 
+  // COLLECT or CORRECT -> CORRECT: a calibration in force without a
+  // training (restored at boot, or uploaded). Refused in TRAIN.
+  Status calibration_loaded();
+
   // Any mode -> COLLECT (the window is to be cleared by the caller).
   void restart();
 

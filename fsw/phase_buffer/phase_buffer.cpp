@@ -61,18 +61,29 @@ Status PhaseBuffer::begin_epoch(double t_s, const Quat* attitude_ref) {
   return Status::Ok;
 }
 
-Status PhaseBuffer::add_entry(std::uint8_t prn, const Sd& sd_cycles, const Vec3& ref_los,
-                              const Vec3& raw_los) {
+// The newest epoch's slot, when an entry can still join it; the refusal
+// counted otherwise.
+Status PhaseBuffer::newest_with_room(std::size_t* s) {
   if (size_ == 0) {
     ++counters_.entries_refused;
     return Status::NotReady;
   }
-  const std::size_t s = slot(size_ - 1);
-  Epoch& ep = epochs_[s];
-  if (ep.n_entries >= kEntryCapacity) {
+  *s = slot(size_ - 1);
+  if (epochs_[*s].n_entries >= kEntryCapacity) {
     ++counters_.entries_refused;
     return Status::Full;
   }
+  return Status::Ok;
+}
+
+Status PhaseBuffer::add_entry(std::uint8_t prn, const Sd& sd_cycles, const Vec3& ref_los,
+                              const Vec3& raw_los) {
+  std::size_t s = 0;
+  const Status room = newest_with_room(&s);
+  if (room != Status::Ok) {
+    return room;
+  }
+  Epoch& ep = epochs_[s];
   bool good =
       prn >= 1 && prn <= cap::kMaxPrn && is_unit(ref_los) && is_unit(raw_los) && raw_los.z() >= 0.0;
   for (std::size_t k = 0; k < cap::kBaselines; ++k) {
@@ -102,6 +113,65 @@ Status PhaseBuffer::add_entry(std::uint8_t prn, const Sd& sd_cycles, const Vec3&
     e.sd_cycles[k] = static_cast<float>(sd_cycles[k]);
   }
   e.prn = prn;
+  ++ep.n_entries;
+  ++counters_.entries_added;
+  return Status::Ok;
+}
+
+Status PhaseBuffer::restore_epoch(double t_s, const std::array<double, 4>& q_ref,
+                                  std::uint8_t flags) {
+  if (size_ == kEpochCapacity) {
+    ++counters_.epochs_refused_full;
+    return Status::Full;
+  }
+  bool good = std::isfinite(t_s) && (size_ == 0 || t_s > epochs_[slot(size_ - 1)].t_s) &&
+              (flags & ~kEpochAttitudeValid) == 0;
+  double norm2 = 0.0;
+  for (std::size_t k = 0; k < 4; ++k) {
+    good = good && std::isfinite(q_ref[k]);
+    norm2 += q_ref[k] * q_ref[k];
+  }
+  if (good && (flags & kEpochAttitudeValid) != 0) {
+    good = std::fabs(std::sqrt(norm2) - 1.0) <= kUnitTolerance;
+  }
+  if (!good) {
+    ++counters_.epochs_rejected;
+    return Status::Rejected;
+  }
+  Epoch& ep = epochs_[slot(size_)];
+  ep = Epoch{};
+  ep.t_s = t_s;
+  ep.q_ref = q_ref;
+  ep.flags = flags;
+  ++size_;
+  ++counters_.epochs_added;
+  return Status::Ok;
+}
+
+Status PhaseBuffer::restore_entry(const Entry& in) {
+  std::size_t s = 0;
+  const Status room = newest_with_room(&s);
+  if (room != Status::Ok) {
+    return room;
+  }
+  Epoch& ep = epochs_[s];
+  const std::uint8_t los_bits = kRefAxisMask | kRefNegative;
+  bool good = in.prn >= 1 && in.prn <= cap::kMaxPrn && (in.flags & ~los_bits) == 0 &&
+              (in.flags & kRefAxisMask) <= 2;
+  for (std::size_t k = 0; k < 2; ++k) {
+    good = good && std::isfinite(in.ref[k]) && std::isfinite(in.raw[k]);
+  }
+  good = good && in.ref[0] * in.ref[0] + in.ref[1] * in.ref[1] <= 1.0 + kUnitTolerance &&
+         in.raw[0] * in.raw[0] + in.raw[1] * in.raw[1] <= 1.0 + kUnitTolerance;
+  for (std::size_t k = 0; k < cap::kBaselines; ++k) {
+    good = good && std::isfinite(in.sd_cycles[k]) &&
+           std::fabs(static_cast<double>(in.sd_cycles[k])) <= kMaxAbsSdCycles;
+  }
+  if (!good) {
+    ++counters_.entries_rejected;
+    return Status::Rejected;
+  }
+  entries_[s][ep.n_entries] = in;
   ++ep.n_entries;
   ++counters_.entries_added;
   return Status::Ok;

@@ -92,6 +92,22 @@ class PhaseBuffer {
   const Epoch& epoch(std::size_t i) const;
   // Entry c < epoch(i).n_entries of epoch i, asserted.
   const Entry& entry(std::size_t i, std::size_t c) const;
+  // The non-volatile store's restore (fsw/app/nv_restore.cpp): an epoch and its
+  // entries exactly as they were stored, checked like begin_epoch and
+  // add_entry check theirs (a bit-exact copy, no re-encoding).
+  // restore_epoch opens a new newest epoch (t_s, q_ref, the epoch flags)
+  // with no entries: Status::Full (window full, whatever the policy),
+  // Status::Rejected (t_s not finite or not after the newest, a flag outside
+  // kEpochAttitudeValid, a referenced quaternion not finite or not unit).
+  // restore_entry adds one to it: Status::NotReady (no epoch), Status::Full,
+  // Status::Rejected (PRN outside 1..32, a component not finite, a LOS
+  // image outside the unit disk, a flag outside the LOS bits, a single
+  // difference not finite or beyond 1e6 cycles); the calibrator's bits start
+  // clear. Counted as added.
+  [[nodiscard]] Status restore_epoch(double t_s, const std::array<double, 4>& q_ref,
+                                     std::uint8_t flags);
+  [[nodiscard]] Status restore_entry(const Entry& e);
+
   // The calibrator's bits of an entry (kCalibratorBits); others untouched.
   [[nodiscard]] Status set_calibrator_flags(std::size_t i, std::size_t c, std::uint8_t bits);
 
@@ -99,6 +115,7 @@ class PhaseBuffer {
 
  private:
   std::size_t slot(std::size_t i) const { return (head_ + i) % kEpochCapacity; }
+  Status newest_with_room(std::size_t* s);
 
   std::array<Epoch, kEpochCapacity> epochs_{};
   std::array<std::array<Entry, kEntryCapacity>, kEpochCapacity> entries_{};

@@ -30,4 +30,4 @@ if(GPSATT_HOST_PROGRAMS)
 endif()
 
 # What needs the simulator's geometry (host only).
-gpsatt_add_test(app_sim SOURCES test_flight_module_sim.cpp test_flight_module_formats.cpp LIBS gpsatt_sim gpsatt_hal_tm HOST_ONLY)
+gpsatt_add_test(app_sim SOURCES test_flight_module_sim.cpp test_flight_module_formats.cpp test_nv.cpp LIBS gpsatt_sim gpsatt_hal_tm HOST_ONLY)

@@ -63,5 +63,6 @@ TEST(IcdTables, GeneratedHealthRowsNameEachCounterWithItsUnitAndSource) {
   CHECK(t.find("| 16 | seq_measurement_gaps | gaps | decoder (hal::Decoder) |") !=
         std::string::npos);
   CHECK(t.find("| 121 | cal_frames_training | frames |") != std::string::npos);
-  CHECK(t.find("| 122 |") == std::string::npos);
+  CHECK(t.find("| 126 | nv_epochs_restored | epochs |") != std::string::npos);
+  CHECK(t.find("| 127 |") == std::string::npos);
 }

@@ -1,6 +1,6 @@
 // gpsatt-fsw: the flight module on the host, fed through a HAL link.
 //
-//   gpsatt-fsw --link SPEC --tm FILE [--params FILE] [--dump-calibration DIR]
+//   gpsatt-fsw --link SPEC --tm FILE [--params FILE] [--dump-calibration DIR] [--nv FILE]
 //   gpsatt-fsw --param-table toml|markdown
 //
 // Every error is one line on stderr naming the path and the reason.
@@ -10,6 +10,7 @@
 #include "fsw/app/flight_module.hpp"
 #include "fsw/app/host/params_file.hpp"
 #include "hal/host/host_link.hpp"
+#include "hal/host/nv_file.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -17,6 +18,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <sys/stat.h>
 #include <vector>
@@ -34,7 +36,7 @@ std::uint64_t steady_us(void* /*context*/) {
 }
 
 constexpr const char* kUsage =
-    "usage: gpsatt-fsw --link SPEC --tm FILE [--params FILE] [--dump-calibration DIR]\n"
+    "usage: gpsatt-fsw --link SPEC --tm FILE [--params FILE] [--dump-calibration DIR] [--nv FILE]\n"
     "       gpsatt-fsw --param-table toml|markdown\n";
 
 int usage(const std::string& msg) {
@@ -176,6 +178,7 @@ int main(int argc, char** argv) {
   std::string params_path;
   std::string dump_dir;
   std::string table_format;
+  std::string nv_path;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](std::string* out) {
@@ -194,6 +197,8 @@ int main(int argc, char** argv) {
       ok = value(&params_path);
     } else if (a == "--dump-calibration") {
       ok = value(&dump_dir);
+    } else if (a == "--nv") {
+      ok = value(&nv_path);
     } else if (a == "--param-table") {
       ok = value(&table_format);
     } else if (a == "-h" || a == "--help") {
@@ -252,6 +257,35 @@ int main(int argc, char** argv) {
   if (g_module.init(up.link.get(), down.link.get(), &steady_us, nullptr) != gpsatt::Status::Ok) {
     std::fprintf(stderr, "gpsatt-fsw: error: flight module initialisation failed\n");
     return 1;
+  }
+
+  // The non-volatile store (docs/faults.md, "NV in the flight module"):
+  // created and zero-extended (empty) if missing; what it holds is restored.
+  std::unique_ptr<hh::FileNvDevice> nv;
+  if (!nv_path.empty()) {
+    std::string why;
+    nv = hh::FileNvDevice::open(
+        nv_path, gpsatt::hal::NvStore::required_bytes(gpsatt::app::kNvLayout, gpsatt::app::kNvRecords),
+        false, &why);
+    if (!nv) {
+      return error("--nv: " + why, 2);
+    }
+    const gpsatt::hal::NvStatus s = g_module.attach_nv(nv.get());
+    if (s != gpsatt::hal::NvStatus::Ok) {
+      return error("--nv: " + nv_path + ": " + gpsatt::hal::nv_status_name(s), 2);
+    }
+    const gpsatt::app::NvBootReport& b = g_module.nv_boot();
+    std::fprintf(stderr, "gpsatt-fsw: store %s:", nv_path.c_str());
+    const char* names[gpsatt::app::kNvRecords] = {"state", "table", "window", "ephemeris"};
+    for (std::size_t r = 0; r < gpsatt::app::kNvRecords; ++r) {
+      const bool unread = r == gpsatt::app::kNvWindow && g_module.mode() == gpsatt::modes::Mode::Correct;
+      std::fprintf(stderr, " %s %s", names[r],
+                   unread ? "(not needed)" : gpsatt::hal::nv_status_name(b.status[r]));
+    }
+    std::fprintf(stderr, "; restored: %u window epochs, %u ephemeris sets, %s, %s\n",
+                 b.window_epochs, b.ephemeris_sets,
+                 b.in_force == 1 ? "a network in force" : (b.in_force == 2 ? "the identity in force" : "no calibration in force"),
+                 gpsatt::modes::mode_name(g_module.mode()));
   }
 
   const gpsatt::scheduler::Scheduler& sched = g_module.schedule();
