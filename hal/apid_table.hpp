@@ -29,6 +29,7 @@ struct ApidInfo {
 
 constexpr std::size_t kMeasurementFixed = 2;
 constexpr std::size_t kLosFixed = 1;
+constexpr std::size_t kTableSegmentFixed = 8;  // transaction, index, count, image length, length
 
 constexpr ApidInfo kApids[kApidCount] = {
     {Apid::Measurement, false, 2, 2 + 12 * 116, true, "measurement",
@@ -38,6 +39,8 @@ constexpr ApidInfo kApids[kApidCount] = {
     {Apid::AttitudeReference, true, 32, 32, true, "attitude-reference",
      &time_of<&Packet::Body::attitude_reference>},
     {Apid::Telecommand, true, 12, 12, false, "telecommand", &time_of<&Packet::Body::telecommand>},
+    {Apid::TableUpload, true, kTableSegmentFixed + 1, kTableSegmentFixed + kTableSegmentBytes, false,
+     "table-upload", &time_of<&Packet::Body::table_upload>},
     {Apid::TmAttitude, false, 84, 84, true, "tm-attitude", &time_of<&Packet::Body::tm_attitude>},
     {Apid::TmLos, false, 1, 1 + 12 * 50, true, "tm-los", &time_of<&Packet::Body::tm_los>},
     {Apid::TmCalibration, false, 24, 24, true, "tm-calibration",
@@ -45,6 +48,8 @@ constexpr ApidInfo kApids[kApidCount] = {
     {Apid::TmEvent, false, 36, 36, false, "tm-event", &time_of<&Packet::Body::tm_event>},
     {Apid::TmHealth, false, kHealthUserBytes, kHealthUserBytes, true, "tm-health",
      &time_of<&Packet::Body::tm_health>},
+    {Apid::TmTable, false, kTableSegmentFixed + 1, kTableSegmentFixed + kTableSegmentBytes, false,
+     "tm-table", &time_of<&Packet::Body::tm_table>},
 };
 
 // Index into kApids of a raw APID, or kApidCount if unknown.
@@ -63,9 +68,9 @@ constexpr ApidMask mask_of(Apid a) {
 
 constexpr ApidMask kReceiverAndGroundMask = static_cast<ApidMask>(
     mask_of(Apid::Measurement) | mask_of(Apid::Navigation) | mask_of(Apid::Ephemeris) |
-    mask_of(Apid::AttitudeReference) | mask_of(Apid::Telecommand));
+    mask_of(Apid::AttitudeReference) | mask_of(Apid::Telecommand) | mask_of(Apid::TableUpload));
 constexpr ApidMask kTelemetryMask = static_cast<ApidMask>(
     mask_of(Apid::TmAttitude) | mask_of(Apid::TmLos) | mask_of(Apid::TmCalibration) |
-    mask_of(Apid::TmEvent) | mask_of(Apid::TmHealth));
+    mask_of(Apid::TmEvent) | mask_of(Apid::TmHealth) | mask_of(Apid::TmTable));
 
 }  // namespace gpsatt::hal::detail

@@ -293,6 +293,41 @@ EncodeResult encode(const TmHealth& p, std::uint16_t seq, std::uint8_t* out, std
   return finish(&w, f.total);
 }
 
+namespace {
+
+// TABLE_UPLOAD and TM_TABLE: one layout (ICD 4.3, 5.6). The segment's own
+// consistency is the decoder's check; the encoder needs only its length.
+EncodeResult encode_segment(Apid apid, const TableSegment& p, std::uint16_t seq, std::uint8_t* out,
+                            std::size_t cap) {
+  if (!time_ok(p.time) || p.length < 1U || p.length > kTableSegmentBytes) {
+    return kInvalid;
+  }
+  Writer w{};
+  Frame f{out, cap, 0};
+  if (!begin(apid, p.time, seq, detail::kTableSegmentFixed + p.length, &f, &w)) {
+    return kTooSmall;
+  }
+  w.u16(p.transaction);
+  w.u8(p.index);
+  w.u8(p.count);
+  w.u16(p.image_length);
+  w.u16(p.length);
+  for (std::size_t i = 0; i < p.length && i < kTableSegmentBytes; ++i) {
+    w.u8(p.data[i]);
+  }
+  return finish(&w, f.total);
+}
+
+}  // namespace
+
+EncodeResult encode(const TableUpload& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
+  return encode_segment(Apid::TableUpload, p, seq, out, cap);
+}
+
+EncodeResult encode(const TmTable& p, std::uint16_t seq, std::uint8_t* out, std::size_t cap) {
+  return encode_segment(Apid::TmTable, p, seq, out, cap);
+}
+
 EncodeResult encode(const Packet& p, std::uint8_t* out, std::size_t cap) {
   const std::uint16_t s = p.sequence_count;
   switch (p.apid) {
@@ -316,6 +351,10 @@ EncodeResult encode(const Packet& p, std::uint8_t* out, std::size_t cap) {
       return encode(p.body.tm_event, s, out, cap);
     case Apid::TmHealth:
       return encode(p.body.tm_health, s, out, cap);
+    case Apid::TableUpload:
+      return encode(p.body.table_upload, s, out, cap);
+    case Apid::TmTable:
+      return encode(p.body.tm_table, s, out, cap);
   }
   return kInvalid;
 }

@@ -47,6 +47,9 @@ enum class EventId : std::uint16_t {
   NvRestored = 24,
   NvRecordRefused = 25,
   NvWriteFailed = 26,
+  TableLoaded = 27,
+  TableRefused = 28,
+  TableDumped = 29,
 };
 
 // One numeric argument: what it is and its unit (or, for a code, the table
@@ -131,6 +134,15 @@ inline constexpr EventSpec kEventTable[] = {
        {"status", "hal::NvStatus code, hal/nv_store.hpp"}}}},
     {EventId::NvWriteFailed, "non-volatile record not written", Severity::Error,
      {{{"record", "id, docs/faults.md"}, {"status", "hal::NvStatus code, hal/nv_store.hpp"}}}},
+    {EventId::TableLoaded, "calibration table loaded (TABLE_UPLOAD): in force", Severity::Info,
+     {{{"transaction", "TABLE_UPLOAD transaction id"}, {"hidden units", event_unit::kCount},
+       {"validation loss", event_unit::kLoss}}}},
+    {EventId::TableRefused, "calibration table refused (TABLE_UPLOAD): nothing changed", Severity::Warning,
+     {{{"transaction", "TABLE_UPLOAD transaction id"},
+       {"reason", "hal::TableStatus code (hal/table_image.hpp); 20 malformed segment, 21 conflicting segment, 22 while training, 23 the RBF model in use"}}}},
+    {EventId::TableDumped, "calibration table sent (TM_TABLE)", Severity::Info,
+     {{{"transaction", "TM_TABLE transaction id"}, {"image bytes", "bytes"},
+       {"hidden units", event_unit::kCount}}}},
 };
 // clang-format on
 

@@ -55,7 +55,8 @@ using ApidMask = std::uint16_t;
 ApidMask apid_bit(Apid a);
 ApidMask
 receiver_and_ground_mask();  // MEASUREMENT NAVIGATION EPHEMERIS ATTITUDE_REFERENCE TELECOMMAND
-ApidMask telemetry_mask();   // the five TM APIDs
+                             // TABLE_UPLOAD
+ApidMask telemetry_mask();   // the six TM APIDs
 ApidMask all_apids_mask();
 
 // The user data of one packet whose header and CRC passed.

@@ -20,7 +20,7 @@ namespace gpsatt::hal {
 
 // The layout version sent in the packet's first byte. Version 1 (16
 // counters, 64 bytes, no version byte) is neither sent nor decoded.
-constexpr std::uint8_t kHealthVersion = 3;
+constexpr std::uint8_t kHealthVersion = 4;
 
 enum class HealthField : std::uint8_t {
   // The decoder (hal::Decoder): the uplink APIDs only (the flight decoder
@@ -164,9 +164,14 @@ enum class HealthField : std::uint8_t {
   NvBytesWritten,
   NvRecordsRefused,
   NvEpochsRestored,
+  // The calibration table transfer (app::TableCounters).
+  TableSegments,
+  TableUploadsAccepted,
+  TableUploadsRefused,
+  TableDumps,
 };
 
-constexpr std::size_t kHealthFields = static_cast<std::size_t>(HealthField::NvEpochsRestored) + 1;
+constexpr std::size_t kHealthFields = static_cast<std::size_t>(HealthField::TableDumps) + 1;
 
 constexpr std::size_t health_index(HealthField f) {
   return static_cast<std::size_t>(f);

@@ -32,6 +32,7 @@ constexpr const char* kEphemeris = "ephemeris store (EphemerisCounters)";
 constexpr const char* kWindow = "calibration window (PhaseBufferCounters)";
 constexpr const char* kController = "calibration controller (ModeCounters, ControllerReport)";
 constexpr const char* kNv = "non-volatile store (NvCounters)";
+constexpr const char* kTable = "calibration table transfer (TableCounters)";
 
 // clang-format off
 constexpr HealthFieldSpec kHealthTable[] = {
@@ -162,6 +163,10 @@ constexpr HealthFieldSpec kHealthTable[] = {
     {F::NvBytesWritten, "nv_bytes_written", kBytes, kNv, "payload bytes of the records written"},
     {F::NvRecordsRefused, "nv_records_refused", kCount, kNv, "records refused at boot: corrupt, foreign or unreadable (NvRecordRefused)"},
     {F::NvEpochsRestored, "nv_epochs_restored", kEpochs, kNv, "window epochs restored at boot"},
+    {F::TableSegments, "table_segments", kPackets, kTable, "TABLE_UPLOAD segments received"},
+    {F::TableUploadsAccepted, "table_uploads_accepted", kCount, kTable, "uploaded tables put in force (TableLoaded)"},
+    {F::TableUploadsRefused, "table_uploads_refused", kCount, kTable, "uploads refused: a bad image or segment, while training (TableRefused)"},
+    {F::TableDumps, "table_dumps", kCount, kTable, "tables sent down as TM_TABLE (TableDumped)"},
 };
 // clang-format on
 

@@ -38,14 +38,16 @@ enum class Apid : std::uint16_t {
   Ephemeris = 0x012,          // receiver -> flight
   AttitudeReference = 0x020,  // ground -> flight (TC)
   Telecommand = 0x021,        // ground -> flight (TC)
+  TableUpload = 0x022,        // ground -> flight (TC): a calibration table segment
   TmAttitude = 0x040,         // flight -> ground
   TmLos = 0x041,              // flight -> ground
   TmCalibration = 0x042,      // flight -> ground
   TmEvent = 0x043,            // flight -> ground
   TmHealth = 0x044,           // flight -> ground
+  TmTable = 0x045,            // flight -> ground: a calibration table segment
 };
 
-constexpr std::size_t kApidCount = 10;
+constexpr std::size_t kApidCount = 12;
 
 // GPS time of a packet (secondary header): week and nanoseconds of week,
 // tow_ns < kNanosecondsPerWeek.
@@ -165,6 +167,7 @@ enum class Opcode : std::uint8_t {
   RestartCalibration = 2,  // no argument
   SetHiddenUnits = 3,      // arg = 1..80
   SetInertialEpoch = 4,    // epoch = the instant the inertial frame coincides with ECEF
+  DumpTable = 5,           // no argument: the table in force as TM_TABLE segments
 };
 
 enum class CalibrationMode : std::uint8_t {
@@ -243,6 +246,25 @@ struct TmHealth {
   std::array<std::uint32_t, kHealthFields> counters{};
 };
 
+// ---------------------------------------------------------------- table segments
+
+// One segment of a calibration table image (hal/table_image.hpp), the user
+// data of TABLE_UPLOAD (ground -> flight) and TM_TABLE (flight -> ground),
+// ICD sections 4.3 and 5.6; split and put together by hal/table_transfer.hpp.
+constexpr std::size_t kTableSegmentBytes = 512;
+
+struct TableSegment {
+  GpsTime time;
+  std::uint16_t transaction = 0;
+  std::uint8_t index = 0;
+  std::uint8_t count = 0;
+  std::uint16_t image_length = 0;
+  std::uint16_t length = 0;
+  std::array<std::uint8_t, kTableSegmentBytes> data{};
+};
+struct TableUpload : TableSegment {};
+struct TmTable : TableSegment {};
+
 // ---------------------------------------------------------------- any packet
 
 // A decoded packet: the APID says which member of body is active.
@@ -260,6 +282,8 @@ struct Packet {
     TmCalibration tm_calibration;
     TmEvent tm_event;
     TmHealth tm_health;
+    TableUpload table_upload;
+    TmTable tm_table;
     Body() : measurement() {}
   } body;
 };

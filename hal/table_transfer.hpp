@@ -18,19 +18,10 @@
 
 namespace gpsatt::hal {
 
-constexpr std::size_t kTableSegmentBytes = 512;
 constexpr std::size_t kMaxTableSegments =
     (kMaxTableImageBytes + kTableSegmentBytes - 1) / kTableSegmentBytes;  // 7
 
-struct TableSegment {
-  GpsTime time;
-  std::uint16_t transaction = 0;
-  std::uint8_t index = 0;
-  std::uint8_t count = 0;
-  std::uint16_t image_length = 0;
-  std::uint16_t length = 0;
-  std::array<std::uint8_t, kTableSegmentBytes> data{};
-};
+// TableSegment and kTableSegmentBytes: hal/packets.hpp (the packets' body).
 
 // Whether a segment is well formed on its own (the ICD's field checks).
 bool table_segment_valid(const TableSegment& s);

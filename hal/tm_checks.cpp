@@ -144,6 +144,10 @@ DecodeStatus check_tm_body(const BodyInput& in, Packet* out) {
       out->body.tm_health = TmHealth{};
       out->body.tm_health.time = in.time;
       return parse_tm_health(&r, &out->body.tm_health);
+    case Apid::TmTable:
+      out->body.tm_table = TmTable{};
+      out->body.tm_table.time = in.time;
+      return parse_table_segment(in.user, in.n, &out->body.tm_table);
     default:
       return DecodeStatus::UnknownApid;
   }

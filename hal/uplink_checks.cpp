@@ -8,6 +8,7 @@
 #include "hal/apid_table.hpp"
 #include "hal/check_helpers.hpp"
 #include "hal/codec.hpp"
+#include "hal/table_transfer.hpp"
 
 namespace gpsatt::hal {
 namespace {
@@ -216,6 +217,9 @@ DecodeStatus parse_telecommand(Reader* r, Telecommand* m) {
     case static_cast<std::uint8_t>(Opcode::SetInertialEpoch):
       ok = m->arg == 0U && m->epoch.tow_ns < kNanosecondsPerWeek;
       break;
+    case static_cast<std::uint8_t>(Opcode::DumpTable):
+      ok = m->arg == 0U && no_epoch;
+      break;
     default:
       ok = false;
       break;
@@ -228,6 +232,25 @@ DecodeStatus parse_telecommand(Reader* r, Telecommand* m) {
 }
 
 }  // namespace
+
+DecodeStatus parse_table_segment(const std::uint8_t* user, std::size_t n, TableSegment* out) {
+  if (n < detail::kTableSegmentFixed) {
+    return DecodeStatus::BadLength;
+  }
+  Reader r{user, 0};
+  out->transaction = r.u16();
+  out->index = r.u8();
+  out->count = r.u8();
+  out->image_length = r.u16();
+  out->length = r.u16();
+  if (out->length > kTableSegmentBytes || n != detail::kTableSegmentFixed + out->length) {
+    return DecodeStatus::BadLength;
+  }
+  for (std::size_t i = 0; i < out->length && i < kTableSegmentBytes; ++i) {
+    out->data[i] = r.u8();
+  }
+  return table_segment_valid(*out) ? DecodeStatus::Accepted : DecodeStatus::ValueOutOfRange;
+}
 
 DecodeStatus check_uplink_body(const BodyInput& in, Packet* out) {
   Reader r{in.user, 0};
@@ -253,6 +276,10 @@ DecodeStatus check_uplink_body(const BodyInput& in, Packet* out) {
       out->body.telecommand = Telecommand{};
       out->body.telecommand.time = in.time;
       return parse_telecommand(&r, &out->body.telecommand);
+    case Apid::TableUpload:
+      out->body.table_upload = TableUpload{};
+      out->body.table_upload.time = in.time;
+      return parse_table_segment(in.user, in.n, &out->body.table_upload);
     default:
       return DecodeStatus::UnknownApid;
   }

@@ -27,7 +27,8 @@ target_sources(gpsatt_fsw PRIVATE
   health.cpp
   housekeeping.cpp
   nv_restore.cpp
-  nv_save.cpp)
+  nv_save.cpp
+  table.cpp)
 
 if(COMMAND gpsatt_target_flight_image)
   add_library(gpsatt_app_image STATIC target_main.cpp target_ticks.cpp)

@@ -22,6 +22,9 @@ void FlightModule::on_telecommand(const hal::Telecommand& tc) {
     case hal::Opcode::SetInertialEpoch:
       accepted = cmd_set_inertial_epoch(tc);
       break;
+    case hal::Opcode::DumpTable:
+      accepted = cmd_dump_table(tc);  // table.cpp
+      break;
   }
   if (accepted) {
     ++counters_.commands_accepted;

@@ -32,6 +32,14 @@ struct NvCounters {
   std::uint32_t epochs_restored = 0;  // window epochs restored at boot
 };
 
+// The calibration table transfer's (fsw/app/table.cpp).
+struct TableCounters {
+  std::uint32_t segments = 0;          // TABLE_UPLOAD segments received
+  std::uint32_t uploads_accepted = 0;  // TableLoaded
+  std::uint32_t uploads_refused = 0;   // TableRefused
+  std::uint32_t dumps = 0;             // TableDumped
+};
+
 struct ModuleCounters {
   std::uint32_t frames = 0;
   std::uint32_t epochs_refused = 0;  // duplicated, backwards or off the frame boundary
@@ -48,6 +56,7 @@ struct ModuleCounters {
   std::uint32_t commands_refused = 0;
   std::uint32_t attitude_references = 0;
   NvCounters nv{};
+  TableCounters table{};
 };
 
 }  // namespace gpsatt::app

@@ -74,6 +74,7 @@ Status FlightModule::init(hal::Link* uplink, hal::Link* downlink, TickSource tic
   housekeeping_.reset();
   counters_ = ModuleCounters{};
   history_ = TrackHistory{};  // no packet before this one
+  assembler_.reset();
   nv_attached_ = false;       // attach_nv() again after init()
   nv_boot_ = NvBootReport{};
   nv_boot_pending_ = false;
@@ -152,6 +153,9 @@ void FlightModule::dispatch(const hal::Packet& p, StepResult* r) {
       break;
     case hal::Apid::Telecommand:
       on_telecommand(p.body.telecommand);
+      break;
+    case hal::Apid::TableUpload:
+      on_table_upload(p.body.table_upload);  // table.cpp
       break;
     case hal::Apid::Measurement:
       on_measurement(p.body.measurement, decoder_.missing_before());

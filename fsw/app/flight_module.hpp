@@ -30,6 +30,7 @@
 #include "hal/decoder.hpp"
 #include "hal/link.hpp"
 #include "hal/nv_store.hpp"
+#include "hal/table_transfer.hpp"
 #include "hal/packets.hpp"
 
 #include <array>
@@ -110,6 +111,12 @@ class FlightModule {
   bool cmd_set_hidden_units(const hal::Telecommand& tc);
   bool cmd_set_inertial_epoch(const hal::Telecommand& tc);
 
+  // table.cpp: the calibration table by telecommand (TABLE_UPLOAD, DUMP_TABLE).
+  void on_table_upload(const hal::TableUpload& s);
+  void refuse_table(const hal::GpsTime& t, std::uint16_t transaction, std::uint8_t reason);
+  bool cmd_dump_table(const hal::Telecommand& tc);
+  hal::TableSource active_table_source() const;
+
   // nv_restore.cpp, nv_save.cpp: the non-volatile store.
   struct WindowMark {
     bool valid = false;
@@ -173,7 +180,13 @@ class FlightModule {
   bool nv_eph_dirty_ = false;
   // The table image (the store's record, the upload's and the download's):
   // one decoded and one encoded copy, 6.5 KiB.
-  hal::TableSource table_source_ = hal::TableSource::KnownAttitude;
+  // The table transfer (table.cpp): the upload's assembler (3.5 KiB), the
+  // dumps' transaction count, the calibrator's acceptances at the last upload.
+  hal::TableAssembler assembler_{};
+  std::uint16_t dump_transaction_ = 0;
+  bool uploaded_ = false;
+  std::uint32_t upload_accepted_ = 0;
+  std::uint32_t table_samples_ = 0;  // the training samples of a restored or uploaded table
   hal::TableImage table_{};
   std::array<std::uint8_t, hal::kMaxTableImageBytes> table_bytes_{};
 };

@@ -273,6 +273,14 @@ std::uint32_t health_value(hal::HealthField f, const HealthSources& s) {
       return s.module.nv.records_refused;
     case F::NvEpochsRestored:
       return s.module.nv.epochs_restored;
+    case F::TableSegments:
+      return s.module.table.segments;
+    case F::TableUploadsAccepted:
+      return s.module.table.uploads_accepted;
+    case F::TableUploadsRefused:
+      return s.module.table.uploads_refused;
+    case F::TableDumps:
+      return s.module.table.dumps;
   }
   return 0;  // not reached: every field has its case
 }

@@ -133,6 +133,11 @@ bool FlightModule::restore_table(std::uint8_t hidden) {
                                                   table_.validation_loss) == Status::Ok;
     s = good ? s : hal::NvStatus::Corrupt;
   }
+  if (s == hal::NvStatus::Ok) {
+    table_samples_ = table_.samples;
+    uploaded_ = table_.source == hal::TableSource::Ground;
+    upload_accepted_ = controller_.calibrator().report().candidates_accepted;
+  }
   // A state that says a network is in force and no table is not trusted either.
   nv_boot_.status[kNvTable] = s == hal::NvStatus::Empty ? hal::NvStatus::Corrupt : s;
   return s == hal::NvStatus::Ok;

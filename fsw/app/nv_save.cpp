@@ -115,8 +115,10 @@ std::size_t FlightModule::encode_active_table() {
   const calib::Mlp& net = c.active();
   const modes::ControllerReport& r = controller_.report();
   table_.hidden = static_cast<std::uint8_t>(net.hidden());
-  table_.source = table_source_;
-  table_.samples = static_cast<std::uint32_t>(c.report().samples_used);
+  table_.source = active_table_source();
+  // The training's samples; a network restored or uploaded keeps its image's.
+  table_.samples = c.report().samples_used > 0 ? static_cast<std::uint32_t>(c.report().samples_used)
+                                               : table_samples_;
   table_.loss = r.loss >= 0.0 && std::isfinite(r.loss) ? r.loss : 0.0;
   table_.validation_loss = c.report().active_validation_mse;
   table_.lm_iterations = static_cast<std::uint16_t>(r.lm_iterations > 65535U ? 65535U : r.lm_iterations);
@@ -128,11 +130,6 @@ std::size_t FlightModule::encode_active_table() {
 }
 
 bool FlightModule::save_table(const hal::GpsTime& t) {
-  if (nv_table_dirty_ == false) {
-    table_source_ = params_.calibration_mode == CalibrationMode::Known
-                        ? hal::TableSource::KnownAttitude
-                        : hal::TableSource::UnknownAttitude;
-  }
   const std::size_t n = encode_active_table();
   const hal::NvStatus s =
       n > 0 ? nv_.save(kNvTable, table_bytes_.data(), n) : hal::NvStatus::TooLarge;

@@ -47,6 +47,9 @@ Status Telemetry::send(const hal::TmCalibration& p) {
 Status Telemetry::send(const hal::TmHealth& p) {
   return send_packet(p, hal::Apid::TmHealth);
 }
+Status Telemetry::send(const hal::TmTable& p) {
+  return send_packet(p, hal::Apid::TmTable);
+}
 
 void Telemetry::emit(const hal::GpsTime& t, const hal::EventSpec& spec,
                      const std::array<double, hal::kMaxEventArgs>& args, std::size_t n_args) {

@@ -12,6 +12,8 @@
 #include "hal/decoder.hpp"
 #include "hal/events.hpp"
 #include "hal/nv_store.hpp"
+#include "hal/table_image.hpp"
+#include "hal/table_transfer.hpp"
 #include "sim/packet_writer.hpp"
 #include "sim/scenario.hpp"
 #include "sim/simulator.hpp"
@@ -265,4 +267,62 @@ TEST(FlightModuleNv, WithoutAStoreNothingIsSavedAndAResetLosesTheWindow) {
       FAIL("the device was written");
     }
   }
+}
+
+namespace {
+
+hal::TableImage g_image;
+std::uint8_t g_image_bytes[hal::kMaxTableImageBytes];
+
+// A 40-unit table's TABLE_UPLOAD segments onto the uplink, after the stream.
+void upload_table(std::uint16_t transaction) {
+  g_image = hal::TableImage{};
+  g_image.hidden = 40;
+  g_image.source = hal::TableSource::KnownAttitude;
+  g_image.loss = 1e-6;
+  g_image.validation_loss = 2e-6;
+  for (std::size_t i = 0; i < g_image.parameter_count(); ++i) {
+    g_image.params[i] = 1e-3 * static_cast<double>(i % 7);
+  }
+  const std::size_t n = hal::encode_table(g_image, g_image_bytes, sizeof g_image_bytes);
+  CHECK(n > 0);
+  for (std::size_t i = 0; i < hal::table_segment_count(n); ++i) {
+    hal::TableUpload s;
+    CHECK_TRUE(hal::table_segment(g_image_bytes, n, transaction, i,
+                                  g_module.last_frame().epoch.time, &s));
+    CHECK_TRUE(g_up.put(s));
+  }
+  run_to_end();
+}
+
+}  // namespace
+
+TEST(FlightModuleNv, AnUploadIsRefusedWhileTrainingAndKeptOverAResetOtherwise) {
+  Stream st("unknown");
+  app::Params p = params(6);
+  p.lm_iterations_per_frame = 1;  // still training after the window fills
+  boot(p, true);
+  st.epochs(6);
+  run_to_end();
+  CHECK(g_module.mode() == Mode::Train);
+  upload_table(5);
+  hal::TmEvent e;
+  LONGS_EQUAL(1, events_of(hal::EventId::TableRefused, &e));
+  DOUBLES_EQUAL(22.0, e.args[1], 0.0);  // while training
+  CHECK(g_module.mode() == Mode::Train);
+
+  boot(params(8), true);  // COLLECT again after the reset (a window of 8 now)
+  CHECK(g_module.mode() == Mode::Collect);
+  g_down = {};
+  upload_table(6);
+  CHECK(g_module.mode() == Mode::Correct);
+  LONGS_EQUAL(1, events_of(hal::EventId::TableLoaded, nullptr));
+  st.epochs(1);  // the frame that writes it to the store
+  run_to_end();
+  CHECK_TRUE(g_module.last_frame().cal.valid);
+
+  boot(params(8), true);
+  CHECK(g_module.mode() == Mode::Correct);
+  MEMCMP_EQUAL(g_image.params.data(), g_module.calibration().calibrator().active().parameters(),
+               g_image.parameter_count() * sizeof(double));
 }

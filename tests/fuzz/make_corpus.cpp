@@ -1,5 +1,6 @@
 // Writes the decoder fuzzer's seed corpus: every packet type alone, a
-// 12-channel MEASUREMENT, and mixed streams with garbage, each file prefixed
+// 12-channel MEASUREMENT, the segments of a table upload (TABLE_UPLOAD) and
+// of a dump (TM_TABLE), and mixed streams with garbage, each file prefixed
 // with the fuzzer's chunking byte. Deterministic: the committed
 // tests/fuzz/corpus/ is exactly this tool's output (checked by a test).
 //   gpsatt-fuzz-corpus DIR
@@ -11,6 +12,8 @@
 #include <vector>
 
 #include "hal/codec.hpp"
+#include "hal/table_image.hpp"
+#include "hal/table_transfer.hpp"
 #include "tests/hal/samples.hpp"
 
 using namespace gpsatt::hal;
@@ -48,6 +51,34 @@ int main(int argc, char** argv) {
     std::vector<std::uint8_t> v{0};  // chunking byte 0: whole input at once
     append(&v, p);
     ok = ok && save(dir, "single_" + std::string(apid_name(p.apid)) + ".bin", v);
+  }
+  {
+    // A 12-unit table image in TABLE_UPLOAD segments (and the same as TM_TABLE).
+    static TableImage t;
+    t.hidden = 12;
+    t.source = TableSource::Ground;
+    t.loss = 1.0 / 3.0e5;
+    t.validation_loss = 1.0 / 2.0e5;
+    for (std::size_t i = 0; i < t.parameter_count(); ++i) {
+      t.params[i] = (static_cast<double>(i) - 30.0) / 7.0;
+    }
+    std::uint8_t image[kMaxTableImageBytes];
+    const std::size_t n = encode_table(t, image, sizeof image);
+    for (int tm = 0; tm < 2; ++tm) {
+      std::vector<std::uint8_t> v{5};
+      for (std::size_t i = 0; i < table_segment_count(n); ++i) {
+        if (tm == 0) {
+          p.apid = Apid::TableUpload;
+          ok = ok && table_segment(image, n, 42, i, test::time_at(700.0), &p.body.table_upload);
+        } else {
+          p.apid = Apid::TmTable;
+          ok = ok && table_segment(image, n, 43, i, test::time_at(700.0), &p.body.tm_table);
+        }
+        p.sequence_count = static_cast<std::uint16_t>(i);
+        append(&v, p);
+      }
+      ok = ok && save(dir, tm == 0 ? "table_upload_segments.bin" : "tm_table_segments.bin", v);
+    }
   }
   {
     test::make_measurement(12, 900.0, &p);

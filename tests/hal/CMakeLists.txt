@@ -19,7 +19,7 @@ gpsatt_add_test(hal_host SOURCES test_host_link.cpp LIBS gpsatt_hal_host HOST_ON
 
 # gpsatt-tm's CSV writer, and the executable itself on random bytes.
 if(GPSATT_HOST_PROGRAMS AND TARGET gpsatt_tm_lib)
-  gpsatt_add_test(hal_tm SOURCES test_tm.cpp LIBS gpsatt_tm_lib gpsatt_hal_samples HOST_ONLY)
+  gpsatt_add_test(hal_tm SOURCES test_tm.cpp test_table_packets.cpp LIBS gpsatt_tm_lib gpsatt_hal_samples HOST_ONLY)
   add_test(NAME gpsatt_tm_random_bytes
     COMMAND sh -c "head -c 1000000 /dev/urandom > \"$1/random.bin\" && \"$0\" \"$1/random.bin\" --out \"$1/random_tm\" | tee \"$1/random_tm.txt\" && grep -q ' 0 packets accepted' \"$1/random_tm.txt\""
             $<TARGET_FILE:gpsatt-tm> ${CMAKE_CURRENT_BINARY_DIR})

@@ -81,7 +81,7 @@ TEST(HalStatusNames, TheUplinkMaskIsTheReceiverAndGroundApidsAndNoTelemetry) {
   using gpsatt::hal::apid_bit;
   const auto mask = gpsatt::hal::receiver_and_ground_mask();
   const Apid uplink[] = {Apid::Measurement, Apid::Navigation, Apid::Ephemeris,
-                         Apid::AttitudeReference, Apid::Telecommand};
+                         Apid::AttitudeReference, Apid::Telecommand, Apid::TableUpload};
   unsigned expected = 0;
   for (Apid a : uplink) {
     CHECK(apid_bit(a) != 0);
@@ -90,7 +90,7 @@ TEST(HalStatusNames, TheUplinkMaskIsTheReceiverAndGroundApidsAndNoTelemetry) {
   }
   UNSIGNED_LONGS_EQUAL(expected, mask);
   const Apid downlink[] = {Apid::TmAttitude, Apid::TmLos, Apid::TmCalibration, Apid::TmEvent,
-                           Apid::TmHealth};
+                           Apid::TmHealth,   Apid::TmTable};
   for (Apid a : downlink) {
     CHECK((mask & apid_bit(a)) == 0);
   }

@@ -145,7 +145,7 @@ TEST(TelemetryCsv, WritesOneRowPerPacketWithTheContractColumns) {
     }
   }
   STRCMP_EQUAL("accepted_measurement", names[1].c_str());
-  STRCMP_EQUAL("nv_epochs_restored", names.back().c_str());
+  STRCMP_EQUAL("table_dumps", names.back().c_str());
   f = fields(health[1]);
   UNSIGNED_LONGS_EQUAL(1 + kHealthFields, f.size());
   test::make_sample(9, 0.0, &p);  // the HEALTH sample: counter i is 0x01020304 (i + 1)
@@ -154,7 +154,7 @@ TEST(TelemetryCsv, WritesOneRowPerPacketWithTheContractColumns) {
   }
 }
 
-// HEALTH is version 3 with its 127 counters; anything else is refused.
+// HEALTH is version 4 with its 131 counters; anything else is refused.
 TEST(TelemetryCsv, AHealthPacketOfAnotherLayoutIsRefused) {
   Packet p;
   test::make_sample(9, 0.0, &p);
@@ -162,10 +162,10 @@ TEST(TelemetryCsv, AHealthPacketOfAnotherLayoutIsRefused) {
   std::uint8_t b[kMaxPacketBytes];
   const EncodeResult e = encode(p, b, sizeof(b));
   CHECK_TRUE(e.ok());
-  UNSIGNED_LONGS_EQUAL(530, e.size);
-  UNSIGNED_LONGS_EQUAL(3, b[16]);    // the layout version
+  UNSIGNED_LONGS_EQUAL(546, e.size);
+  UNSIGNED_LONGS_EQUAL(4, b[16]);    // the layout version
   UNSIGNED_LONGS_EQUAL(0, b[17]);    // reserved
-  UNSIGNED_LONGS_EQUAL(127, b[19]);  // the number of counters, low byte
+  UNSIGNED_LONGS_EQUAL(131, b[19]);  // the number of counters, low byte
   Packet out;
   CHECK(parse_packet(b, e.size, &out, kGroundChecks) == DecodeStatus::Accepted);
   const std::size_t bytes[] = {16, 17, 19};

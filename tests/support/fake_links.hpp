@@ -52,6 +52,12 @@ inline hal::Apid apid_of(const hal::TmCalibration&) {
 inline hal::Apid apid_of(const hal::TmEvent&) {
   return hal::Apid::TmEvent;
 }
+inline hal::Apid apid_of(const hal::TableUpload&) {
+  return hal::Apid::TableUpload;
+}
+inline hal::Apid apid_of(const hal::TmTable&) {
+  return hal::Apid::TmTable;
+}
 inline hal::Apid apid_of(const hal::TmHealth&) {
   return hal::Apid::TmHealth;
 }

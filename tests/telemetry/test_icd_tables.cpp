@@ -64,5 +64,6 @@ TEST(IcdTables, GeneratedHealthRowsNameEachCounterWithItsUnitAndSource) {
         std::string::npos);
   CHECK(t.find("| 121 | cal_frames_training | frames |") != std::string::npos);
   CHECK(t.find("| 126 | nv_epochs_restored | epochs |") != std::string::npos);
-  CHECK(t.find("| 127 |") == std::string::npos);
+  CHECK(t.find("| 130 | table_dumps | count |") != std::string::npos);
+  CHECK(t.find("| 131 |") == std::string::npos);
 }

@@ -1,5 +1,5 @@
 # gpsatt-tm: telemetry packets -> CSV files (host tool).
-add_library(gpsatt_tm_lib STATIC tm_csv.cpp icd_tables.cpp)
+add_library(gpsatt_tm_lib STATIC tm_csv.cpp icd_tables.cpp ground_commands.cpp)
 gpsatt_host_code(gpsatt_tm_lib)
 target_link_libraries(gpsatt_tm_lib PUBLIC gpsatt_hal_host gpsatt_hal_tm)
 

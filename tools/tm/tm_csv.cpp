@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 #include <fstream>
 #include <ostream>
 #include <utility>
@@ -14,6 +15,8 @@
 #include "hal/events.hpp"
 #include "hal/health_table.hpp"
 #include "hal/host/host_link.hpp"
+#include "hal/table_image.hpp"
+#include "hal/table_transfer.hpp"
 #include "hal/tm_checks.hpp"
 
 namespace gpsatt::tm {
@@ -51,10 +54,57 @@ struct Outputs {
   std::ofstream attitude, los, calibration, events, health;
 };
 
+// TM_TABLE: the segments put together; each whole image that checks out
+// (parse_table) is written to DIR/table.bin and DIR/table.csv (the last one
+// wins). Refused images are counted in the report.
+struct TableOutput {
+  std::filesystem::path dir;
+  hal::TableAssembler assembler;
+  hal::TableImage image;
+  std::uint32_t tables = 0;
+  std::uint32_t refused = 0;
+  std::string error;
+
+  void add(const hal::TmTable& s, const std::string& t) {
+    const hal::AssemblyStatus a = assembler.add(s);
+    if (a == hal::AssemblyStatus::InProgress) {
+      return;
+    }
+    if (a != hal::AssemblyStatus::Complete ||
+        hal::parse_table(assembler.image(), assembler.length(), &image) != hal::TableStatus::Ok) {
+      ++refused;
+      assembler.reset();
+      return;
+    }
+    std::ofstream bin(dir / "table.bin", std::ios::binary);
+    bin.write(reinterpret_cast<const char*>(assembler.image()),
+              static_cast<std::streamsize>(assembler.length()));
+    std::ofstream csv(dir / "table.csv");
+    csv << "# calibration table (TM_TABLE transaction " << s.transaction << ", t_s " << t
+        << "): hal/table_image.hpp; parameters in the fsw/calib/mlp.hpp layout\n"
+        << "field,value\n"
+        << "hidden," << static_cast<unsigned>(image.hidden) << '\n'
+        << "source," << static_cast<unsigned>(image.source) << '\n'
+        << "samples," << image.samples << '\n'
+        << "loss," << num(image.loss) << '\n'
+        << "validation_loss," << num(image.validation_loss) << '\n'
+        << "lm_iterations," << image.lm_iterations << '\n'
+        << "outer_iterations," << image.outer_iterations << '\n';
+    for (std::size_t i = 0; i < image.parameter_count(); ++i) {
+      csv << 'p' << i << ',' << num(image.params[i]) << '\n';
+    }
+    if (!bin || !csv) {
+      error = "cannot write " + (dir / "table.bin").string() + " or table.csv";
+    }
+    ++tables;
+    assembler.reset();
+  }
+};
+
 class Writer {
  public:
-  Writer(Outputs* o, std::uint16_t week, std::int64_t tow_ns)
-      : o_(o), week_(week), tow_ns_(tow_ns) {}
+  Writer(Outputs* o, std::uint16_t week, std::int64_t tow_ns, TableOutput* table)
+      : o_(o), week_(week), tow_ns_(tow_ns), table_(table) {}
 
   void write(const hal::Packet& p) {
     const std::string t = seconds_text(hal::packet_time(p), week_, tow_ns_);
@@ -112,6 +162,9 @@ class Writer {
         o_->health << '\n';
         break;
       }
+      case hal::Apid::TmTable:
+        table_->add(p.body.tm_table, t);
+        break;
       default:
         break;  // the decoder accepts only telemetry APIDs
     }
@@ -121,6 +174,7 @@ class Writer {
   Outputs* o_;
   std::uint16_t week_;
   std::int64_t tow_ns_;
+  TableOutput* table_;
 };
 
 }  // namespace
@@ -184,7 +238,10 @@ int decode_telemetry_file(const TmOptions& opt, std::ostream& report, TmSummary*
   o.health << '\n';
 
   const auto epoch_tow_ns = static_cast<std::int64_t>(std::llround(opt.epoch_tow_s * 1e9));
-  Writer w(&o, opt.epoch_week, epoch_tow_ns);
+  auto owned = std::make_unique<TableOutput>();  // 7 KiB: not on the stack
+  TableOutput& table = *owned;
+  table.dir = dir;
+  Writer w(&o, opt.epoch_week, epoch_tow_ns, &table);
   static hal::Decoder dec;  // large: not on the stack
   dec.configure(hal::telemetry_mask(), hal::kGroundChecks);
   std::vector<std::uint8_t> buf(1 << 16);
@@ -220,8 +277,8 @@ int decode_telemetry_file(const TmOptions& opt, std::ostream& report, TmSummary*
   report << "gpsatt-tm: " << opt.input << ": " << bytes << " bytes, " << summary->accepted
          << " packets accepted (";
   const hal::Apid tm[] = {hal::Apid::TmAttitude, hal::Apid::TmLos, hal::Apid::TmCalibration,
-                          hal::Apid::TmEvent, hal::Apid::TmHealth};
-  for (std::size_t i = 0; i < 5; ++i) {
+                          hal::Apid::TmEvent,    hal::Apid::TmHealth, hal::Apid::TmTable};
+  for (std::size_t i = 0; i < 6; ++i) {
     report << (i ? ", " : "") << hal::apid_name(tm[i]) << ' ' << dec.accepted(tm[i]);
   }
   report << "), " << summary->rejected << " rejected";
@@ -236,6 +293,14 @@ int decode_telemetry_file(const TmOptions& opt, std::ostream& report, TmSummary*
     }
   }
   report << (first ? "" : ")") << ", " << summary->discarded << " bytes discarded\n";
+  if (table.tables > 0 || table.refused > 0) {
+    report << "gpsatt-tm: " << table.tables << " calibration table(s) from TM_TABLE ("
+           << (dir / "table.bin").string() << ", table.csv), " << table.refused << " refused\n";
+  }
+  if (!table.error.empty()) {
+    *error = table.error;
+    return 2;
+  }
   return 0;
 }
 

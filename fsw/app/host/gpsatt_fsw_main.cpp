@@ -1,6 +1,9 @@
 // gpsatt-fsw: the flight module on the host, fed through a HAL link.
 //
 //   gpsatt-fsw --link SPEC --tm FILE [--params FILE] [--dump-calibration DIR] [--nv FILE]
+//              [--ground-first FILE]
+// --ground-first: a file of ground packets (gpsatt-tm --table-upload /
+// --dump-table) read before the link.
 //   gpsatt-fsw --param-table toml|markdown
 //
 // Every error is one line on stderr naming the path and the reason.
@@ -37,6 +40,7 @@ std::uint64_t steady_us(void* /*context*/) {
 
 constexpr const char* kUsage =
     "usage: gpsatt-fsw --link SPEC --tm FILE [--params FILE] [--dump-calibration DIR] [--nv FILE]\n"
+    "                  [--ground-first FILE]\n"
     "       gpsatt-fsw --param-table toml|markdown\n";
 
 int usage(const std::string& msg) {
@@ -72,6 +76,29 @@ std::string make_directories(const std::string& dir) {
   }
   return "";
 }
+
+// The first link to its end, then the second (--ground-first).
+class ChainLink final : public gpsatt::hal::Link {
+ public:
+  ChainLink(gpsatt::hal::Link* first, gpsatt::hal::Link* then) : first_(first), then_(then) {}
+  gpsatt::hal::IoResult read(std::uint8_t* buf, std::size_t cap) override {
+    if (first_ != nullptr) {
+      const gpsatt::hal::IoResult r = first_->read(buf, cap);
+      if (r.status != gpsatt::hal::HalStatus::EndOfStream) {
+        return r;
+      }
+      first_ = nullptr;
+    }
+    return then_->read(buf, cap);
+  }
+  gpsatt::hal::IoResult write(const std::uint8_t* buf, std::size_t n) override {
+    return then_->write(buf, n);
+  }
+
+ private:
+  gpsatt::hal::Link* first_;
+  gpsatt::hal::Link* then_;
+};
 
 double median(std::vector<double> v) {
   if (v.empty()) {
@@ -179,6 +206,7 @@ int main(int argc, char** argv) {
   std::string dump_dir;
   std::string table_format;
   std::string nv_path;
+  std::string ground_first;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](std::string* out) {
@@ -197,6 +225,8 @@ int main(int argc, char** argv) {
       ok = value(&params_path);
     } else if (a == "--dump-calibration") {
       ok = value(&dump_dir);
+    } else if (a == "--ground-first") {
+      ok = value(&ground_first);
     } else if (a == "--nv") {
       ok = value(&nv_path);
     } else if (a == "--param-table") {
@@ -250,11 +280,19 @@ int main(int argc, char** argv) {
   if (!up.link) {
     return error("--link: " + up.error, 2);
   }
+  hh::OpenResult first;
+  if (!ground_first.empty()) {
+    first = hh::open_link("file:" + ground_first, hh::Access::Read);
+    if (!first.link) {
+      return error("--ground-first: " + first.error, 2);
+    }
+  }
+  ChainLink chain(first.link.get(), up.link.get());
   hh::OpenResult down = hh::open_link("file:" + tm_path, hh::Access::Write);
   if (!down.link) {
     return error("--tm: " + down.error, 2);
   }
-  if (g_module.init(up.link.get(), down.link.get(), &steady_us, nullptr) != gpsatt::Status::Ok) {
+  if (g_module.init(&chain, down.link.get(), &steady_us, nullptr) != gpsatt::Status::Ok) {
     std::fprintf(stderr, "gpsatt-fsw: error: flight module initialisation failed\n");
     return 1;
   }
