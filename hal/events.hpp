@@ -50,6 +50,9 @@ enum class EventId : std::uint16_t {
   TableLoaded = 27,
   TableRefused = 28,
   TableDumped = 29,
+  ChannelInconsistent = 30,
+  CycleSlipDetected = 31,
+  BaselinesRestored = 32,
 };
 
 // One numeric argument: what it is and its unit (or, for a code, the table
@@ -143,6 +146,16 @@ inline constexpr EventSpec kEventTable[] = {
     {EventId::TableDumped, "calibration table sent (TM_TABLE)", Severity::Info,
      {{{"transaction", "TM_TABLE transaction id"}, {"image bytes", "bytes"},
        {"hidden units", event_unit::kCount}}}},
+    {EventId::ChannelInconsistent, "channel excluded: inconsistent with the rigid array or the other LOS (FDIR)",
+     Severity::Warning,
+     {{{"PRN", "1..32"}, {"test", "1 rigid array, 2 leave-one-out (docs/faults.md FDIR)"},
+       {"statistic over its threshold", "ratio, > 1"}}}},
+    {EventId::CycleSlipDetected, "cycle slip: baselines held out until consistent again (FDIR)",
+     Severity::Warning,
+     {{{"PRN", "1..32"}, {"baselines", "bit k-1 for baseline k"},
+       {"source", "0 the receiver's slip report, 1 the epoch-to-epoch change"}}}},
+    {EventId::BaselinesRestored, "held-out baselines consistent again: restored (FDIR)", Severity::Info,
+     {{{"PRN", "1..32"}, {"baselines", "bit k-1 for baseline k"}}}},
 };
 // clang-format on
 

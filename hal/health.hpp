@@ -19,8 +19,9 @@
 namespace gpsatt::hal {
 
 // The layout version sent in the packet's first byte. Version 1 (16
-// counters, 64 bytes, no version byte) is neither sent nor decoded.
-constexpr std::uint8_t kHealthVersion = 4;
+// counters, 64 bytes, no version byte) and versions 2 to 4 (before the
+// FDIR counters) are neither sent nor decoded.
+constexpr std::uint8_t kHealthVersion = 5;
 
 enum class HealthField : std::uint8_t {
   // The decoder (hal::Decoder): the uplink APIDs only (the flight decoder
@@ -133,6 +134,14 @@ enum class HealthField : std::uint8_t {
   LosBelowMask,
   LosNotConfigured,
   LosTooFewBaselines,
+  // The channel FDIR of the raw_attitude stage (app::FdirCounters).
+  FdirArrayFailures,
+  FdirLeaveOneOutFailures,
+  FdirSlipsCounted,
+  FdirSlipsDetected,
+  FdirBaselinesRestored,
+  FdirChannelsHeldOut,
+  FdirEpochsSuspect,
   // The ephemeris store (ephemeris::EphemerisCounters).
   EphAccepted,
   EphBadPrn,

@@ -28,6 +28,7 @@ constexpr const char* kScheduler = "scheduler (SchedulerCounters, StageStats)";
 constexpr const char* kModule = "flight module (ModuleCounters)";
 constexpr const char* kMeasure = "measure stage (MeasureCounters)";
 constexpr const char* kLos = "los stage (LosCounters, los::count)";
+constexpr const char* kFdir = "channel FDIR, raw_attitude stage (FdirCounters)";
 constexpr const char* kEphemeris = "ephemeris store (EphemerisCounters)";
 constexpr const char* kWindow = "calibration window (PhaseBufferCounters)";
 constexpr const char* kController = "calibration controller (ModeCounters, ControllerReport)";
@@ -136,6 +137,13 @@ constexpr HealthFieldSpec kHealthTable[] = {
     {F::LosBelowMask, "los_below_mask", kChannels, kLos, "rejected: below the elevation mask"},
     {F::LosNotConfigured, "los_not_configured", kChannels, kLos, "rejected: no array geometry"},
     {F::LosTooFewBaselines, "los_too_few_baselines", kChannels, kLos, "rejected: fewer than two non-collinear usable baselines"},
+    {F::FdirArrayFailures, "fdir_array_failures", kChannels, kFdir, "channels excluded by the rigid-array test (a three-baseline LOS's redundancy residual)"},
+    {F::FdirLeaveOneOutFailures, "fdir_leave_one_out_failures", kChannels, kFdir, "channels excluded by the leave-one-out test (single differences against the other LOS's attitude)"},
+    {F::FdirSlipsCounted, "fdir_slips_counted", kBaselines, kFdir, "baselines held out for a slip the receiver reported (format 1: slip count, lost-lock bit)"},
+    {F::FdirSlipsDetected, "fdir_slips_detected", kBaselines, kFdir, "baselines held out for a slip seen in the epoch-to-epoch change of the residual"},
+    {F::FdirBaselinesRestored, "fdir_baselines_restored", kBaselines, kFdir, "held-out baselines consistent again, restored"},
+    {F::FdirChannelsHeldOut, "fdir_channels_held_out", kChannels, kFdir, "channel-epochs with held-out baselines (on two baselines, or excluded)"},
+    {F::FdirEpochsSuspect, "fdir_epochs_suspect", kEpochs, kFdir, "epochs whose attitude is suspect (a channel excluded, fewer than three LOS left to cross-check): kept out of the calibration window"},
     {F::EphAccepted, "eph_accepted", kSets, kEphemeris, "broadcast sets stored"},
     {F::EphBadPrn, "eph_bad_prn", kQueries, kEphemeris, "a PRN outside 1..32 (set or query)"},
     {F::EphInvalid, "eph_invalid", kSets, kEphemeris, "sets refused: fields non-finite or out of range"},

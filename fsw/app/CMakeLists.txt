@@ -21,6 +21,8 @@ target_sources(gpsatt_fsw PRIVATE
   stage_measure.cpp
   stage_los.cpp
   stage_raw_attitude.cpp
+  fdir.cpp
+  fdir_thresholds.cpp
   stage_calibrate.cpp
   stage_correct.cpp
   stage_telemetry.cpp

@@ -40,6 +40,17 @@ struct TableCounters {
   std::uint32_t dumps = 0;             // TableDumped
 };
 
+// The channel FDIR's (fdir.hpp), in the raw_attitude stage.
+struct FdirCounters {
+  std::uint32_t array_failures = 0;          // channels failing the rigid-array test
+  std::uint32_t leave_one_out_failures = 0;  // channels failing the leave-one-out test
+  std::uint32_t slips_counted = 0;           // baselines held out: the receiver's slip report
+  std::uint32_t slips_detected = 0;          // baselines held out: the epoch-to-epoch test
+  std::uint32_t baselines_restored = 0;      // held-out baselines consistent again
+  std::uint32_t channels_held_out = 0;       // channel-epochs with held-out baselines
+  std::uint32_t epochs_suspect = 0;          // a channel excluded, fewer than 3 LOS left
+};
+
 struct ModuleCounters {
   std::uint32_t frames = 0;
   std::uint32_t epochs_refused = 0;  // duplicated, backwards or off the frame boundary
@@ -52,6 +63,7 @@ struct ModuleCounters {
   std::uint32_t cal_solutions = 0;
   MeasureCounters measure{};
   los::LosCounters los{};  // the los stage's outcomes by reason
+  FdirCounters fdir{};
   std::uint32_t commands_accepted = 0;
   std::uint32_t commands_refused = 0;
   std::uint32_t attitude_references = 0;

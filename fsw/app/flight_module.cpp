@@ -30,6 +30,12 @@ Status FlightModule::apply_params(const Params& params, param::Id* bad) {
     *bad = param::Id::Baselines;
     return Status::InvalidArgument;
   }
+  FdirThresholds fdir;
+  if (make_fdir_thresholds(params.fdir_false_alarm, params.fdir_sd_sigma_cycles, &fdir) !=
+      Status::Ok) {
+    *bad = param::Id::FdirFalseAlarm;  // not reached: validate_params checked both rows
+    return Status::InvalidArgument;
+  }
   ephemeris::EphemerisStoreParams eph;
   eph.max_age_s = params.ephemeris_max_age_s;
   if (ephemerides_.configure(eph) != Status::Ok) {
@@ -38,6 +44,7 @@ Status FlightModule::apply_params(const Params& params, param::Id* bad) {
   }
   params_ = params;
   geometry_ = geometry;
+  fdir_thresholds_ = fdir;
   configured_ = true;
   return Status::Ok;
 }
@@ -78,6 +85,7 @@ Status FlightModule::init(hal::Link* uplink, hal::Link* downlink, TickSource tic
   nv_attached_ = false;       // attach_nv() again after init()
   nv_boot_ = NvBootReport{};
   nv_boot_pending_ = false;
+  fdir_history_.reset();
   initialised_ = true;
   boot_pending_ = true;  // raised with the first packet's time: the module has no clock before
   return Status::Ok;

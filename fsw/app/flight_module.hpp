@@ -17,6 +17,7 @@
 #pragma once
 
 #include "fsw/app/counters.hpp"
+#include "fsw/app/fdir.hpp"
 #include "fsw/app/frame.hpp"
 #include "fsw/app/housekeeping.hpp"
 #include "fsw/app/inputs.hpp"
@@ -149,7 +150,9 @@ class FlightModule {
   hal::GpsTime last_packet_time_{};  // the module's clock: the latest packet's time tag
   Params params_{};
   los::LosGeometry geometry_{};
-  TrackHistory history_{};  // per PRN, the previous MEASUREMENT's slip counts
+  TrackHistory history_{};            // per PRN, the previous MEASUREMENT's slip counts
+  FdirThresholds fdir_thresholds_{};  // from the table (configure)
+  FdirHistory fdir_history_{};        // per PRN: residuals, held-out baselines
   hal::Link* uplink_ = nullptr;
 
   hal::Decoder decoder_;

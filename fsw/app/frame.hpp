@@ -47,6 +47,7 @@ enum class ChannelState : std::uint8_t {
   Ready,        // measure: reference LOS and single differences, awaiting the LOS stage
   LosRejected,  // los: eq. 3.9 refused the single differences (reason in `reject`)
   Usable,       // los: body LOS computed; used by the attitude stages
+  Excluded,  // raw_attitude (FDIR, fdir.hpp): inconsistent, or its held-out baselines leave too few
 };
 
 struct ChannelData {
@@ -55,10 +56,13 @@ struct ChannelData {
   // measure
   Vec3 ref = Vec3::UnitZ();                          // reference LOS s, inertial, unit
   std::array<double, cap::kBaselines> sd_cycles{};   // the channel's single differences
-  los::BaselineMask baselines = los::kAllBaselines;  // those usable (format 1 may drop one)
+  los::BaselineMask baselines = los::kAllBaselines;  // those used (format 1, FDIR may drop one)
+  los::BaselineMask tracked = los::kAllBaselines;    // measure's usable ones (FDIR tests them all)
+  los::BaselineMask slipped = 0;  // format 1: a slip reported this epoch (count moved, lost lock)
   // los
   los::LosReject reject = los::LosReject::None;
   Vec3 raw = Vec3::UnitZ();  // body LOS from the raw single differences, unit
+  double residual_m = 0.0;   // the three-baseline LOS's redundancy residual, m (0 for two)
   // correct
   bool cal_valid = false;
   Vec3 cal = Vec3::UnitZ();  // calibrated body LOS, unit
@@ -83,8 +87,9 @@ struct FrameData {
   EpochData epoch{};      // measure
   ChannelSet channels{};  // measure, los, correct
   EpochUse use = EpochUse::Usable;
-  Solution raw{};  // raw_attitude
-  Solution cal{};  // correct
+  bool suspect = false;  // raw_attitude (FDIR): a channel excluded, too few left to cross-check
+  Solution raw{};        // raw_attitude
+  Solution cal{};        // correct
 
   // Back to the defaults in place (a FrameData temporary would be a 2 KiB
   // stack object).
@@ -96,6 +101,7 @@ struct FrameData {
     }
     channels.n_usable = 0;
     use = EpochUse::Usable;
+    suspect = false;
     raw = Solution{};
     cal = Solution{};
   }

@@ -219,6 +219,20 @@ std::uint32_t health_value(hal::HealthField f, const HealthSources& s) {
       return s.module.los.not_configured;
     case F::LosTooFewBaselines:
       return s.module.los.too_few_baselines;
+    case F::FdirArrayFailures:
+      return s.module.fdir.array_failures;
+    case F::FdirLeaveOneOutFailures:
+      return s.module.fdir.leave_one_out_failures;
+    case F::FdirSlipsCounted:
+      return s.module.fdir.slips_counted;
+    case F::FdirSlipsDetected:
+      return s.module.fdir.slips_detected;
+    case F::FdirBaselinesRestored:
+      return s.module.fdir.baselines_restored;
+    case F::FdirChannelsHeldOut:
+      return s.module.fdir.channels_held_out;
+    case F::FdirEpochsSuspect:
+      return s.module.fdir.epochs_suspect;
     case F::EphAccepted:
       return s.ephemeris.accepted;
     case F::EphBadPrn:

@@ -77,7 +77,17 @@ param::Id first_bad(const Params& p) {
     return Id::LosSigma;
   }
   // Every calibration field (and min_channels) by the controller's check.
-  return modes::first_bad_controller_param(controller_params(p));
+  const param::Id controller = modes::first_bad_controller_param(controller_params(p));
+  if (controller != Id::None) {
+    return controller;
+  }
+  if (!valid(Id::FdirFalseAlarm, p.fdir_false_alarm)) {
+    return Id::FdirFalseAlarm;
+  }
+  if (!valid(Id::FdirSdSigma, p.fdir_sd_sigma_cycles)) {
+    return Id::FdirSdSigma;
+  }
+  return Id::None;
 }
 
 }  // namespace

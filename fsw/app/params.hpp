@@ -48,6 +48,8 @@ struct Params {
   double rbf_spacing = param::default_of<double>(param::Id::RbfSpacing);  // stereographic
   double rbf_ridge = param::default_of<double>(param::Id::RbfRidge);
   std::uint16_t rbf_cg_iterations = param::default_of<std::uint16_t>(param::Id::RbfCgIterations);
+  double fdir_false_alarm = param::default_of<double>(param::Id::FdirFalseAlarm);   // probability
+  double fdir_sd_sigma_cycles = param::default_of<double>(param::Id::FdirSdSigma);  // cycles
 };
 
 // The calibration controller's share of the table, field by field.

@@ -3,8 +3,8 @@
 //
 //   measure       MEASUREMENT + inputs      -> frame->epoch, frame->channels (Ready)
 //   los           channels (Ready)          -> channels (Usable: raw LOS)
-//   raw_attitude  channels                  -> frame->raw
-//   calibrate     epoch, channels           -> the calibration controller
+//   raw_attitude  channels                  -> channels (FDIR), frame->suspect, frame->raw
+//   calibrate     epoch, channels, suspect  -> the calibration controller
 //   correct       controller, channels      -> channels (cal), frame->cal
 //   telemetry     frame, controller         -> ATTITUDE, LOS, CALIBRATION
 //   housekeeping  every unit's counters     -> rejection events, HEALTH
@@ -33,7 +33,8 @@ void FlightModule::run_pipeline(const hal::Measurement& m, FrameData* frame) {
     s.end_stage(stage_index(Stage::Los), Status::Ok);
 
     s.begin_stage(stage_index(Stage::RawAttitude));
-    raw_attitude(frame->channels, params_, &frame->raw);
+    const FdirContext fdir{geometry_, fdir_thresholds_, &fdir_history_, &counters_.fdir, &tm_};
+    raw_attitude(frame->epoch, params_, fdir, &frame->channels, &frame->suspect, &frame->raw);
     s.end_stage(stage_index(Stage::RawAttitude), Status::Ok);  // no solution: normal, flagged
     if (!frame->raw.valid) {
       frame->use = EpochUse::NoSolution;
@@ -42,7 +43,7 @@ void FlightModule::run_pipeline(const hal::Measurement& m, FrameData* frame) {
   account_epoch(*frame);
 
   s.begin_stage(stage_index(Stage::Calibrate));
-  calibrate(frame->epoch, frame->channels, &controller_, &tm_);
+  calibrate(frame->epoch, frame->channels, frame->suspect, &controller_, &tm_);
   save_nv(frame->epoch.time);  // the store's writes, timed with the calibration (nv_save.cpp)
   s.end_stage(stage_index(Stage::Calibrate), Status::Ok);
 

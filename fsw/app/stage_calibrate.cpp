@@ -32,13 +32,16 @@ void raise_outcome(const hal::GpsTime& t, const modes::FrameOutcome& o,
 
 }  // namespace
 
-void calibrate(const EpochData& epoch, const ChannelSet& channels,
+void calibrate(const EpochData& epoch, const ChannelSet& channels, bool suspect,
                modes::CalibrationController* controller, telemetry::Telemetry* tm) {
   modes::EpochObservation obs;
   obs.t_s = continuous_seconds(epoch.time);
   obs.has_reference = epoch.have_reference;
   obs.reference = epoch.reference;
-  for (std::size_t c = 0; c < channels.n; ++c) {
+  // An epoch whose attitude the FDIR found suspect: none of its samples
+  // enters the window.
+  const std::size_t n = suspect ? 0U : channels.n;
+  for (std::size_t c = 0; c < n; ++c) {
     const ChannelData& ch = channels.channel[c];
     if (!ch.usable() || ch.baselines != los::kAllBaselines) {
       continue;  // a two-baseline LOS is not the one the network is trained on

@@ -22,6 +22,7 @@ void compute_los(const los::LosGeometry& geometry, ChannelSet* channels,
       continue;
     }
     ch.raw = est.u;
+    ch.residual_m = est.residual_m;
     ch.state = ChannelState::Usable;
     ++channels->n_usable;
   }

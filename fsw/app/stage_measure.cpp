@@ -30,22 +30,35 @@ std::size_t count_bits(los::BaselineMask m) {
   return n;
 }
 
+// A channel's baselines as measure found them.
+struct ChannelBaselines {
+  los::BaselineMask usable = los::kAllBaselines;
+  los::BaselineMask slipped = 0;  // a slip reported: the count moved or the lost-lock bit
+};
+
 // Format 1: the baselines whose two antennas track, carry no lost-lock or
 // half-cycle bit and did not slip since the previous packet (`continued`:
-// it had the PRN, with the slip counts `before`).
-los::BaselineMask usable_baselines(const hal::MeasurementChannel& ch, bool continued,
-                                   const std::array<std::uint8_t, hal::kAntennas>& before) {
+// it had the PRN, with the slip counts `before`); and those with a slip
+// reported (FDIR holds them out until they are consistent again).
+ChannelBaselines usable_baselines(const hal::MeasurementChannel& ch, bool continued,
+                                  const std::array<std::uint8_t, hal::kAntennas>& before) {
   constexpr std::uint8_t kBits =
       hal::kAntennaTracking | hal::kAntennaLostLock | hal::kAntennaHalfCycle;
   std::array<bool, hal::kAntennas> ok{};
+  std::array<bool, hal::kAntennas> slip{};
   for (std::size_t a = 0; a < hal::kAntennas; ++a) {
-    const bool slipped = continued && ch.antenna_slips[a] != before[a];
-    ok[a] = (ch.antenna_status[a] & kBits) == hal::kAntennaTracking && !slipped;
+    slip[a] = (continued && ch.antenna_slips[a] != before[a]) ||
+              (ch.antenna_status[a] & hal::kAntennaLostLock) != 0U;
+    ok[a] = (ch.antenna_status[a] & kBits) == hal::kAntennaTracking && !slip[a];
   }
-  los::BaselineMask m = 0;
+  ChannelBaselines m{0, 0};
   for (std::size_t k = 0; k < cap::kBaselines; ++k) {
+    const auto b = static_cast<los::BaselineMask>(1U << k);
     if (ok[0] && ok[k + 1]) {
-      m = static_cast<los::BaselineMask>(m | (1U << k));
+      m.usable = static_cast<los::BaselineMask>(m.usable | b);
+    }
+    if (slip[0] || slip[k + 1]) {
+      m.slipped = static_cast<los::BaselineMask>(m.slipped | b);
     }
   }
   return m;
@@ -77,12 +90,14 @@ bool channel_tracks(const hal::MeasurementChannel& ch, const EpochContext& e,
 
 // One channel: Ready with its reference LOS, or the reason it is not.
 void measure_channel(const hal::MeasurementChannel& ch, const EpochContext& e,
-                     los::BaselineMask usable, ChannelData* out) {
+                     const ChannelBaselines& b, ChannelData* out) {
   const EpochData& epoch = e.epoch;
   MeasureCounters* counters = e.counters;
   out->prn = ch.prn;
-  out->baselines = usable;
-  if (!channel_tracks(ch, e, usable)) {
+  out->baselines = b.usable;
+  out->tracked = b.usable;
+  out->slipped = b.slipped;
+  if (!channel_tracks(ch, e, b.usable)) {
     out->state = ChannelState::NotTracking;
     ++counters->channels_not_tracking;
     return;
@@ -108,21 +123,21 @@ void measure_channel(const hal::MeasurementChannel& ch, const EpochContext& e,
 
 // Every packet: the format change count, format 1's usable baselines a
 // channel (all three otherwise), and the history updated for the next one.
-std::array<los::BaselineMask, cap::kMaxChannels> track(const hal::Measurement& m, std::size_t n,
-                                                       TrackHistory* h, MeasureCounters* counters) {
+std::array<ChannelBaselines, cap::kMaxChannels> track(const hal::Measurement& m, std::size_t n,
+                                                      TrackHistory* h, MeasureCounters* counters) {
   if (h->packets > 0U && m.format != h->format) {
     ++counters->format_changes;
   }
   h->format = m.format;
   ++h->packets;
-  std::array<los::BaselineMask, cap::kMaxChannels> usable{};
+  std::array<ChannelBaselines, cap::kMaxChannels> usable{};
   for (std::size_t c = 0; c < n; ++c) {
     const hal::MeasurementChannel& ch = m.channels[c];
     const std::size_t prn = ch.prn <= hal::kMaxPrn ? ch.prn : 0U;  // 1..32 from the decoder
     const bool continued = prn != 0U && h->seen[prn] != 0U && h->seen[prn] + 1U == h->packets;
     usable[c] = m.format == hal::kFormatSingleDifferences
                     ? usable_baselines(ch, continued, h->slips[prn])
-                    : los::kAllBaselines;
+                    : ChannelBaselines{};
     h->seen[prn] = h->packets;
     h->slips[prn] = ch.antenna_slips;
   }
@@ -140,7 +155,7 @@ EpochUse measure(const MeasureInputs& inputs, ephemeris::EphemerisStore* ephemer
   epoch->time = m.time;
   epoch->t = to_gps_time(m.time);
   channels->n = m.n_channels > cap::kMaxChannels ? cap::kMaxChannels : m.n_channels;
-  const std::array<los::BaselineMask, cap::kMaxChannels> usable =
+  const std::array<ChannelBaselines, cap::kMaxChannels> usable =
       track(m, channels->n, inputs.history, counters);
   if (m.format == hal::kFormatRawPhase) {
     // Raw phase needs on-board ambiguity resolution (issue 15): not yet.

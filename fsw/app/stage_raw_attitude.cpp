@@ -1,5 +1,5 @@
-// Stage raw_attitude: Wahba's problem (q-method) on the raw LOS; the solver
-// the correct stage shares.
+// Stage raw_attitude: the channel FDIR (fdir.hpp), then Wahba's problem
+// (q-method) on the raw LOS left; the solver the correct stage shares.
 #include "fsw/app/stages.hpp"
 
 #include <array>
@@ -25,8 +25,12 @@ void solve_attitude(const ChannelSet& channels, bool calibrated, const Params& p
                                      &out->attitude) == Status::Ok;
 }
 
-void raw_attitude(const ChannelSet& channels, const Params& params, Solution* raw) {
-  solve_attitude(channels, false, params, raw);
+void raw_attitude(const EpochData& epoch, const Params& params, const FdirContext& fdir,
+                  ChannelSet* channels, bool* suspect, Solution* raw) {
+  FdirOutcome outcome;
+  screen_channels(fdir, epoch.time, channels, &outcome);
+  *suspect = outcome.suspect;
+  solve_attitude(*channels, false, params, raw);
 }
 
 }  // namespace gpsatt::app

@@ -13,6 +13,7 @@
 #pragma once
 
 #include "fsw/app/counters.hpp"
+#include "fsw/app/fdir.hpp"
 #include "fsw/app/frame.hpp"
 #include "fsw/app/inputs.hpp"
 #include "fsw/app/params.hpp"
@@ -106,14 +107,20 @@ void compute_los(const los::LosGeometry& geometry, ChannelSet* channels,
 void solve_attitude(const ChannelSet& channels, bool calibrated, const Params& params,
                     Solution* out);
 
-void raw_attitude(const ChannelSet& channels, const Params& params, Solution* raw);
+// The channel FDIR (screen_channels: Usable channels may become Excluded,
+// *suspect when it excluded one and left too few to cross-check), then
+// Wahba on the channels left.
+void raw_attitude(const EpochData& epoch, const Params& params, const FdirContext& fdir,
+                  ChannelSet* channels, bool* suspect, Solution* raw);
 
 // ---- calibrate (stage_calibrate.cpp)
 
 // The calibration controller's frame: COLLECT adds the epoch's Usable
-// channels to the window, TRAIN runs its bounded LM work (whatever the
-// epoch). Raises the outcome's events.
-void calibrate(const EpochData& epoch, const ChannelSet& channels,
+// three-baseline channels to the window unless the FDIR found the epoch's
+// attitude suspect (then no channel: the epoch is not collected), TRAIN
+// runs its bounded LM work (whatever the epoch). Raises the outcome's
+// events.
+void calibrate(const EpochData& epoch, const ChannelSet& channels, bool suspect,
                modes::CalibrationController* controller, telemetry::Telemetry* tm);
 
 // ---- correct (stage_correct.cpp)

@@ -60,6 +60,8 @@ enum class Id : std::uint8_t {
   RbfSpacing,              // calibrator.rbf_spacing
   RbfRidge,                // calibrator.rbf_ridge
   RbfCgIterations,         // calibrator.rbf_cg_iterations
+  FdirFalseAlarm,          // fdir.false_alarm
+  FdirSdSigma,             // fdir.sd_sigma_cycles
 };
 
 enum class Kind : std::uint8_t {
@@ -166,6 +168,13 @@ inline constexpr Row kTable[] = {
   {Id::RbfCgIterations, "calibrator", "rbf_cg_iterations", "", Kind::Integer, 1.0, false, 2000.0, false, false,
    200.0, {}, "conjugate-gradient iterations of one radial basis training (model rbf; from zero; "
    "calibration.lm_iterations_per_frame of them a frame)"},
+  // The FDIR's chi-square thresholds come from these two (docs/faults.md "FDIR").
+  {Id::FdirFalseAlarm, "fdir", "false_alarm", "probability", Kind::Real, 1.0e-15, false, 0.01, false, true, 1.0e-6,
+   {}, "false-alarm probability of each channel consistency test (rigid array, leave-one-out, "
+   "epoch-to-epoch change) under the noise fdir.sd_sigma_cycles; 0: no FDIR"},
+  {Id::FdirSdSigma, "fdir", "sd_sigma_cycles", "cycles", Kind::Real, 0.0, true, 1.0, false, false, 0.03, {},
+   "single-difference error assumed by the FDIR tests, 1 sigma: thermal noise and the multipath the "
+   "network has not removed (the raw one)"},
 };
 // clang-format on
 

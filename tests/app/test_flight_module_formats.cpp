@@ -1,9 +1,10 @@
 // The flight module on the simulator's MEASUREMENT formats (hal/ICD.md 3.1,
-// host only: sim/ is ground code): format 1 flies as format 0 does; with a
-// slave antenna failed, format 1's per-antenna status keeps the attitude
-// flowing on the two baselines left (format 0 loses it); a counted slip
-// excludes its antenna's baselines for the epoch of the slip; format 2 is
-// counted as unsupported.
+// host only: sim/ is ground code) and faults: format 1 flies as format 0
+// does; with a slave antenna failed, format 1's per-antenna status keeps the
+// attitude flowing on the two baselines left (format 0 loses it); a slip,
+// counted or not, and a wrong integer are detected by the FDIR
+// (fsw/app/fdir.hpp) and held out of the attitude and the window until the
+// fault ends; format 2 is counted as unsupported.
 #include "fsw/app/flight_module.hpp"
 #include "hal/decoder.hpp"
 #include "hal/events.hpp"
@@ -19,6 +20,7 @@
 #include <cstdio>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "CppUTest/TestHarness.h"
@@ -39,8 +41,9 @@ struct Flight {
   std::vector<hal::TmAttitude> attitude;  // one a frame
   std::vector<hal::TmEvent> events;
   gpsatt::app::ModuleCounters counters;
-  std::uint32_t window_entries = 0;  // LOS the calibration window took
-  int steady_prn = 0;                // a PRN in every epoch 6..20 (for the slips)
+  std::uint32_t window_entries = 0;            // LOS the calibration window took
+  std::vector<std::pair<double, int>> window;  // (t_s since the scenario epoch, PRN) of each
+  int steady_prn = 0;                          // a PRN in every epoch 6..20 (for the slips)
 };
 
 // The scenario's first kEpochs epochs, faults injected, flown through the module.
@@ -81,6 +84,12 @@ void fly(int format, const std::string& faults, Flight* out) {
   }
   out->counters = g_module.counters();
   out->window_entries = g_module.calibration().window().counters().entries_added - entries_before;
+  const auto& win = g_module.calibration().window();
+  for (std::size_t i = 0; i < win.size(); ++i) {
+    for (std::size_t c = 0; c < win.epoch(i).n_entries; ++c) {
+      out->window.emplace_back(win.epoch(i).t_s - 1134.0 * 604800.0, win.entry(i, c).prn);
+    }
+  }
   (void)gpsatt::test::for_each_tm_packet(&g_ground, g_down.bytes.data(), g_down.size,
                                          [&](const hal::Packet& pk) {
                                            if (pk.apid == hal::Apid::TmAttitude) {
@@ -129,9 +138,96 @@ double arcmin_between(const hal::TmAttitude& a, const hal::TmAttitude& b) {
   return 4.0 * std::asin(std::fmin(1.0, chord / 2.0)) * 180.0 / 3.141592653589793 * 60.0;
 }
 
+// The FDIR's events of a PRN in [t0, t1): (time, id, args).
+int fdir_events_of(const Flight& f, int prn, double t0, double t1) {
+  int n = 0;
+  for (const auto& e : f.events) {
+    const bool fdir = e.id == static_cast<std::uint16_t>(hal::EventId::ChannelInconsistent) ||
+                      e.id == static_cast<std::uint16_t>(hal::EventId::CycleSlipDetected);
+    const double t = seconds_of(e.time);
+    n += fdir && static_cast<int>(e.args[0]) == prn && t >= t0 && t < t1 ? 1 : 0;
+  }
+  return n;
+}
+
+// Window entries of a PRN in [t0, t1).
+int window_entries_of(const Flight& f, int prn, double t0, double t1) {
+  int n = 0;
+  for (const auto& w : f.window) {
+    n += w.second == prn && w.first >= t0 - 1e-6 && w.first < t1 ? 1 : 0;
+  }
+  return n;
+}
+
 }  // namespace
 
 TEST_GROUP(FlightModuleFormats){};
+
+TEST(FlightModuleFormats, TheFdirExcludesNothingOnTheNominalStreams) {
+  for (int format = 0; format <= 1; ++format) {
+    Flight f;
+    fly(format, "", &f);
+    const gpsatt::app::FdirCounters& c = f.counters.fdir;
+    LONGS_EQUAL(0, c.array_failures);
+    LONGS_EQUAL(0, c.leave_one_out_failures);
+    LONGS_EQUAL(0, c.slips_counted);
+    LONGS_EQUAL(0, c.slips_detected);
+    LONGS_EQUAL(0, c.channels_held_out);
+    LONGS_EQUAL(0, c.epochs_suspect);
+    LONGS_EQUAL(kEpochs, f.counters.raw_solutions);
+  }
+}
+
+TEST(FlightModuleFormats, ASlipIsDetectedAtOnceAndHeldOutOfTheWindowUntilTheIntegerIsFixed) {
+  Flight probe;
+  fly(1, "", &probe);
+  const int prn = probe.steady_prn;
+  CHECK(prn > 0);
+  CHECK(window_entries_of(probe, prn, 2100.0, 3600.0) == 5);  // nominal: one an epoch
+  const char* sizes[] = {"0.5", "3"};
+  for (int antenna = 0; antenna <= 1; ++antenna) {
+    for (int counter = 0; counter < 2; ++counter) {
+      for (const char* size : sizes) {
+        Flight f;
+        fly(1,
+            "[[faults]]\nkind = \"cycle_slip\"\nprn = " + std::to_string(prn) +
+                "\nantenna = " + std::to_string(antenna) + "\nsize = " + size +
+                "\nstart_s = 2100\nstop_s = 3600\ncounter = " + (counter ? "true" : "false") + "\n",
+            &f);
+        // Detected in the epoch of the slip, by the counter or by the jump.
+        CHECK(fdir_events_of(f, prn, 2100.0, 2400.0) >= 1);
+        CHECK((counter ? f.counters.fdir.slips_counted : f.counters.fdir.slips_detected) >= 1U);
+        // Never in the window while it lasts; restored when it ends (3600 s)
+        // and back in the window from the next epoch (recovery).
+        LONGS_EQUAL(0, window_entries_of(f, prn, 2100.0, 3900.0));
+        LONGS_EQUAL(window_entries_of(probe, prn, 3900.0, 1e9),
+                    window_entries_of(f, prn, 3900.0, 1e9));
+        CHECK(f.counters.fdir.baselines_restored >= 1U);
+        // The attitude keeps flowing, and no other channel was excluded.
+        LONGS_EQUAL(kEpochs, f.counters.raw_solutions);
+        LONGS_EQUAL(probe.window_entries - 6, f.window_entries);
+      }
+    }
+  }
+}
+
+TEST(FlightModuleFormats, AWrongIntegerIsExcludedWhileItLastsInBothFormats) {
+  Flight probe;
+  fly(0, "", &probe);
+  const int prn = probe.steady_prn;
+  for (int format = 0; format <= 1; ++format) {
+    Flight f;
+    fly(format,
+        "[[faults]]\nkind = \"wrong_integer\"\nprn = " + std::to_string(prn) +
+            "\nbaseline = 2\nsize = 1\nstart_s = 2100\nstop_s = 3600\n",
+        &f);
+    CHECK(fdir_events_of(f, prn, 2100.0, 2400.0) >= 1);
+    LONGS_EQUAL(0, window_entries_of(f, prn, 2100.0, 3900.0));
+    LONGS_EQUAL(window_entries_of(probe, prn, 3900.0, 1e9), window_entries_of(f, prn, 3900.0, 1e9));
+    LONGS_EQUAL(kEpochs, f.counters.raw_solutions);
+    LONGS_EQUAL(probe.window_entries - 6, f.window_entries);
+  }
+}
 
 TEST(FlightModuleFormats, FormatOneFliesBitForBitAsFormatZero) {
   Flight zero, one;
@@ -214,6 +310,41 @@ TEST(FlightModuleFormats, ACountedSlipExcludesItsBaselinesForTheEpochOfTheSlip) 
       LONGS_EQUAL(kEpochs, f.counters.raw_solutions);
     }
   }
+}
+
+TEST(FlightModuleFormats, ALineBiasStepIsDetectedInItsFirstEpochAndKeptOutOfTheWindow) {
+  Flight probe, f;
+  fly(0, "", &probe);
+  fly(0,
+      "[[faults]]\nkind = \"line_bias_step\"\nbaseline = 2\nsize = 0.5\nstart_s = 2100\n"
+      "stop_s = 3600\n",
+      &f);
+  // Every channel's baseline 2 moves: each fails the rigid-array test.
+  int first = 0;
+  for (const auto& e : f.events) {
+    const double t = seconds_of(e.time);
+    first += e.id == static_cast<std::uint16_t>(hal::EventId::ChannelInconsistent) && t >= 2100.0 &&
+                     t < 2400.0
+                 ? 1
+                 : 0;
+  }
+  CHECK(first >= 3);
+  CHECK(f.counters.fdir.array_failures > 0U);
+  int during = 0;
+  for (const auto& w : f.window) {
+    during += w.first >= 2100.0 && w.first < 3600.0 ? 1 : 0;
+  }
+  LONGS_EQUAL(0, during);
+  // After the step, the window takes every channel again.
+  int after = 0;
+  int after_nominal = 0;
+  for (const auto& w : f.window) {
+    after += w.first >= 3600.0 ? 1 : 0;
+  }
+  for (const auto& w : probe.window) {
+    after_nominal += w.first >= 3600.0 ? 1 : 0;
+  }
+  LONGS_EQUAL(after_nominal, after);
 }
 
 TEST(FlightModuleFormats, FormatTwoIsCountedAsUnsupported) {

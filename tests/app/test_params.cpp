@@ -115,6 +115,15 @@ TEST(Params, RejectsEachOutOfRangeField) {
   p = Params{};
   p.rbf_cg_iterations = 0;
   CHECK(check(p) == Id::RbfCgIterations);
+  p = Params{};
+  p.fdir_false_alarm = 0.02;
+  CHECK(check(p) == Id::FdirFalseAlarm);
+  p = Params{};
+  p.fdir_false_alarm = 0.0;  // off
+  CHECK(check(p) == Id::None);
+  p = Params{};
+  p.fdir_sd_sigma_cycles = 0.0;
+  CHECK(check(p) == Id::FdirSdSigma);
 }
 
 TEST(Params, NullFieldPointerIsAllowed) {

@@ -92,6 +92,12 @@ bool param_value(const Params& p, Id id, double* out) {
     case Id::RbfCgIterations:
       *out = p.rbf_cg_iterations;
       return true;
+    case Id::FdirFalseAlarm:
+      *out = p.fdir_false_alarm;
+      return true;
+    case Id::FdirSdSigma:
+      *out = p.fdir_sd_sigma_cycles;
+      return true;
     case Id::None:
     case Id::Baselines:
       return false;

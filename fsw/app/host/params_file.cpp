@@ -120,6 +120,12 @@ bool set_value(Params* p, Id id, double v) {
     case Id::RbfCgIterations:
       p->rbf_cg_iterations = static_cast<std::uint16_t>(v);
       return true;
+    case Id::FdirFalseAlarm:
+      p->fdir_false_alarm = v;
+      return true;
+    case Id::FdirSdSigma:
+      p->fdir_sd_sigma_cycles = v;
+      return true;
     case Id::None:
     case Id::Baselines:
     case Id::LineBias:
