@@ -98,6 +98,12 @@ std::uint64_t clock_ticks_us(void* context) {
 }
 
 std::uint64_t million_instructions_ticks(Clock* c) {
+  // From a tick edge, found by polling the register (a few instructions a
+  // poll): the count then does not depend on the timer's phase against the
+  // instructions the boot ran before, which change with the module.
+  const std::uint32_t first = reg(c->value_reg);
+  for (std::uint32_t i = 0; i < 1000U && reg(c->value_reg) == first; ++i) {  // a tick: 40
+  }
   const std::uint64_t t0 = clock_ticks(c);
   std::uint32_t n = 500000U;
   __asm__ volatile(
