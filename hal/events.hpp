@@ -53,6 +53,8 @@ enum class EventId : std::uint16_t {
   ChannelInconsistent = 30,
   CycleSlipDetected = 31,
   BaselinesRestored = 32,
+  BaselineFaultCommon = 33,
+  FrameWatchdog = 34,
 };
 
 // One numeric argument: what it is and its unit (or, for a code, the table
@@ -155,7 +157,13 @@ inline constexpr EventSpec kEventTable[] = {
      {{{"PRN", "1..32"}, {"baselines", "bit k-1 for baseline k"},
        {"source", "0 the receiver's slip report, 1 the epoch-to-epoch change"}}}},
     {EventId::BaselinesRestored, "held-out baselines consistent again: restored (FDIR)", Severity::Info,
-     {{{"PRN", "1..32"}, {"baselines", "bit k-1 for baseline k"}}}},
+     {{{"PRN", "1..32, 0: a baseline held out on every channel"}, {"baselines", "bit k-1 for baseline k"}}}},
+    {EventId::BaselineFaultCommon, "a baseline inconsistent on every channel (a line-bias step?): held out on all of them until consistent (FDIR)",
+     Severity::Warning,
+     {{{"baselines", "bit k-1 for baseline k"}, {"channels consistent without it", event_unit::kCount}}}},
+    {EventId::FrameWatchdog, "frame watchdog expired: the frame's remaining stages shed (telemetry and housekeeping still run)",
+     Severity::Error,
+     {{{"first stage shed", "stage index, fsw/app/stages.hpp"}, {"frame time at expiry", "us"}}}},
 };
 // clang-format on
 

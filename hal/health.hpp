@@ -19,9 +19,9 @@
 namespace gpsatt::hal {
 
 // The layout version sent in the packet's first byte. Version 1 (16
-// counters, 64 bytes, no version byte) and versions 2 to 4 (before the
-// FDIR counters) are neither sent nor decoded.
-constexpr std::uint8_t kHealthVersion = 5;
+// counters, 64 bytes, no version byte) and versions 2 to 5 (before the
+// FDIR's and the frame watchdog's counters) are neither sent nor decoded.
+constexpr std::uint8_t kHealthVersion = 6;
 
 enum class HealthField : std::uint8_t {
   // The decoder (hal::Decoder): the uplink APIDs only (the flight decoder
@@ -83,6 +83,7 @@ enum class HealthField : std::uint8_t {
   SchedFrameOverruns,
   SchedStageOverruns,
   SchedStageFailures,
+  SchedWatchdogExpiries,
   // Per stage (scheduler::StageStats), in the stage table's order
   // (fsw/app/stages.hpp): runs, overruns, failures.
   StageMeasureRuns,
@@ -141,6 +142,7 @@ enum class HealthField : std::uint8_t {
   FdirSlipsDetected,
   FdirBaselinesRestored,
   FdirChannelsHeldOut,
+  FdirCommonFaults,
   FdirEpochsSuspect,
   // The ephemeris store (ephemeris::EphemerisCounters).
   EphAccepted,

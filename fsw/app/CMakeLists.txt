@@ -23,6 +23,7 @@ target_sources(gpsatt_fsw PRIVATE
   stage_raw_attitude.cpp
   fdir.cpp
   fdir_thresholds.cpp
+  fdir_model.cpp
   stage_calibrate.cpp
   stage_correct.cpp
   stage_telemetry.cpp

@@ -48,6 +48,7 @@ struct FdirCounters {
   std::uint32_t slips_detected = 0;          // baselines held out: the epoch-to-epoch test
   std::uint32_t baselines_restored = 0;      // held-out baselines consistent again
   std::uint32_t channels_held_out = 0;       // channel-epochs with held-out baselines
+  std::uint32_t common_faults = 0;           // epochs a baseline was held out on every channel
   std::uint32_t epochs_suspect = 0;          // a channel excluded, fewer than 3 LOS left
 };
 

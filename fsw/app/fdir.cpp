@@ -1,7 +1,8 @@
 // Channel FDIR (fdir.hpp; docs/faults.md "FDIR").
 #include "fsw/app/fdir.hpp"
 
-#include "fsw/attitude/attitude.hpp"
+#include "fsw/app/fdir_model.hpp"
+
 #include "fsw/core/constants.hpp"
 
 #include <cmath>
@@ -10,105 +11,15 @@ namespace gpsatt::app {
 
 namespace {
 
-using ChannelMask = std::uint16_t;  // bit c: channel c of the epoch
-static_assert(cap::kMaxChannels <= 16, "a channel mask holds every channel");
-
-// Fewer LOS than this cannot cross-check one of them (the others must still
-// give an attitude).
-constexpr std::size_t kMinCrossCheck = 3;
-std::size_t bits(std::uint32_t m) {
-  std::size_t n = 0;
-  for (std::size_t k = 0; k < 16; ++k) {
-    n += (m >> k) & 1U;
-  }
-  return n;
-}
-
-ChannelMask bit(std::size_t c) {
-  return static_cast<ChannelMask>(1U << c);
-}
-
-// An attitude from some of the channels, and its covariance for LOS of
-// unit noise (F^-1, body frame: attitude::AttitudeSolution::covariance).
-struct Fit {
-  Mat3 a = Mat3::Identity();
-  Mat3 f_inv = Mat3::Zero();
-};
-
-// Wahba on the channels of `in` but `skip` (cap::kMaxChannels: none).
-bool solve_from(const ChannelSet& channels, ChannelMask in, std::size_t skip, Fit* fit) {
-  std::array<attitude::LosPair, cap::kMaxChannels> pairs{};
-  std::size_t n = 0;
-  for (std::size_t c = 0; c < channels.n; ++c) {
-    if (c == skip || (in & bit(c)) == 0U) {
-      continue;
-    }
-    pairs[n].body = channels.channel[c].raw;
-    pairs[n].ref = channels.channel[c].ref;
-    pairs[n].weight = 1.0;
-    ++n;
-  }
-  attitude::AttitudeSolution sol;
-  if (n < 2 || attitude::solve_wahba(pairs.data(), n, 1.0, &sol) != Status::Ok) {
-    return false;
-  }
-  fit->a = sol.a;
-  fit->f_inv = sol.covariance;
-  return true;
-}
-
-// A channel's single differences against those a fit predicts: the
-// residuals r_k = sd_k - d_k - b_k . (A s) / lambda (cycles, every
-// baseline) and their covariance C = sigma^2 I + sigma_u^2 G F^-1 G^T, G's
-// rows (A s x b_k) / lambda: the measurement's noise and the fit's
-// attitude error seen on the predicted LOS (sigma_u^2: a LOS's angular
-// variance from single differences of noise sigma, per axis).
-struct Prediction {
-  los::PerBaseline r{};
-  Mat3 c = Mat3::Identity();
-
-  // r^T C^-1 r over the baselines of `mask`.
-  double statistic(los::BaselineMask mask) const {
-    Mat3 cm = Mat3::Identity();
-    Vec3 rm = Vec3::Zero();
-    for (std::size_t i = 0; i < cap::kBaselines; ++i) {
-      if ((mask & (1U << i)) == 0U) {
-        continue;
-      }
-      const auto ii = static_cast<Eigen::Index>(i);
-      rm(ii) = r[i];
-      for (std::size_t j = 0; j < cap::kBaselines; ++j) {
-        if ((mask & (1U << j)) != 0U) {
-          cm(ii, static_cast<Eigen::Index>(j)) = c(ii, static_cast<Eigen::Index>(j));
-        }
-      }
-    }
-    return rm.dot(cm.inverse() * rm);  // C is positive definite: sigma > 0
-  }
-  double variance(std::size_t k) const {
-    const auto kk = static_cast<Eigen::Index>(k);
-    return c(kk, kk);
-  }
-};
-
-void predict(const los::LosGeometry& g, const FdirThresholds& th, const ChannelData& ch,
-             const Fit& fit, Prediction* out) {
-  const Vec3 u = fit.a * ch.ref;
-  const double lambda = constants::kL1Wavelength;
-  Mat3 gm = Mat3::Zero();
-  for (std::size_t k = 0; k < cap::kBaselines; ++k) {
-    const auto row = static_cast<Eigen::Index>(k);
-    const Vec3 b(g.design(row, 0), g.design(row, 1), 0.0);
-    out->r[k] = ch.sd_cycles[k] - g.line_bias_cycles[k] - b.dot(u) / lambda;
-    gm.row(row) = u.cross(b).transpose() / lambda;
-  }
-  const double s2 = th.sigma_cycles * th.sigma_cycles;
-  // The LOS's (x, y) covariance is lambda^2 sigma^2 (H^T H)^-1 = lambda^2
-  // sigma^2 pinv pinv^T; its mean per axis is the angular variance.
-  const double su2 =
-      lambda * lambda * s2 * 0.5 * (g.pseudo_inverse * g.pseudo_inverse.transpose()).trace();
-  out->c = s2 * Mat3::Identity() + su2 * gm * fit.f_inv * gm.transpose();
-}
+using fdir_model::bit;
+using fdir_model::bits;
+using fdir_model::BodyLos;
+using fdir_model::ChannelMask;
+using fdir_model::Fit;
+using fdir_model::kMinCrossCheck;
+using fdir_model::predict;
+using fdir_model::Prediction;
+using fdir_model::solve_from;
 
 struct Screen {
   const los::LosGeometry& g;
@@ -148,7 +59,7 @@ void hold_out(const Screen& s) {
       continue;
     }
     los::BaselineMask& suspect = s.h->suspect[ch.prn];
-    const auto fresh = static_cast<los::BaselineMask>(ch.slipped & ~suspect);
+    const auto fresh = static_cast<los::BaselineMask>(ch.slipped & ~(suspect | s.h->common));
     if (fresh != 0U) {
       suspect = static_cast<los::BaselineMask>(suspect | fresh);
       s.counters->slips_counted += static_cast<std::uint32_t>(bits(fresh));
@@ -157,19 +68,20 @@ void hold_out(const Screen& s) {
     if (!ch.usable()) {
       continue;
     }
-    const auto used = static_cast<los::BaselineMask>(ch.baselines & ~suspect);
-    if (used == ch.baselines) {
+    const auto out = static_cast<los::BaselineMask>(suspect | s.h->common);
+    if ((ch.baselines & out) == 0U) {
       continue;
     }
     ++s.counters->channels_held_out;
-    if (!drop_baselines(s.g, suspect, &ch)) {
+    if (!drop_baselines(s.g, out, &ch)) {
       exclude(&ch);
     }
   }
 }
 
-// The rigid-array test of every three-baseline LOS.
-void array_test(const Screen& s) {
+// The rigid-array test of every three-baseline LOS: how many failed.
+std::size_t array_test(const Screen& s) {
+  std::size_t failed = 0;
   const double lambda_sigma = constants::kL1Wavelength * s.th.sigma_cycles;
   for (std::size_t c = 0; c < s.channels->n; ++c) {
     ChannelData& ch = s.channels->channel[c];
@@ -181,7 +93,89 @@ void array_test(const Screen& s) {
     if (ratio > 1.0) {
       exclude(&ch);
       ++s.counters->array_failures;
+      ++failed;
       s.tm->event<hal::EventId::ChannelInconsistent>(s.t, ch.prn, 1U, ratio);
+    }
+  }
+  return failed;
+}
+
+// How many of the channels of `in` pass the leave-one-out test with the
+// LOS `body` (three-baseline ones, those of `three`, on `keep` only), and
+// the sum of their statistics over the thresholds (*sum).
+std::size_t passing(const Screen& s, ChannelMask in, ChannelMask three, los::BaselineMask keep,
+                    const BodyLos& body, double* sum) {
+  const ChannelSet& set = *s.channels;
+  std::size_t n = 0;
+  *sum = 0.0;
+  for (std::size_t c = 0; c < set.n; ++c) {
+    Fit fit;
+    if ((in & bit(c)) == 0U || !solve_from(set, in, c, &fit, &body)) {
+      continue;
+    }
+    // The prediction needs only the channel's reference LOS and single
+    // differences, not its LOS.
+    Prediction p;
+    predict(s.g, s.th, set.channel[c], fit, &p);
+    const los::BaselineMask mask = (three & bit(c)) != 0U ? keep : set.channel[c].baselines;
+    const double ratio = p.statistic(mask) / s.th.chi2[bits(mask)];
+    n += ratio <= 1.0 ? 1U : 0U;
+    *sum += ratio;
+  }
+  return n;
+}
+
+// A fault common to every channel's baseline k (a line-bias step): with
+// two or more channels failing the rigid-array test, the baseline whose
+// removal leaves the most channels consistent, if that is three or more and
+// more than are left now, is held out on every channel.
+void common_baseline(const Screen& s, ChannelMask three) {
+  ChannelSet& set = *s.channels;
+  ChannelMask usable = 0;
+  for (std::size_t c = 0; c < set.n; ++c) {
+    usable = static_cast<ChannelMask>(usable | (set.channel[c].usable() ? bit(c) : 0U));
+  }
+  std::size_t best_k = cap::kBaselines;
+  std::size_t best = 0;
+  double best_sum = 0.0;
+  for (std::size_t k = 0; k < cap::kBaselines; ++k) {
+    const auto keep = static_cast<los::BaselineMask>(los::kAllBaselines & ~(1U << k));
+    BodyLos body{};
+    ChannelMask in = 0;
+    for (std::size_t c = 0; c < set.n; ++c) {
+      const ChannelData& ch = set.channel[c];
+      los::LosEstimate est;
+      if ((three & bit(c)) != 0U &&
+          los::estimate_los_from(s.g, ch.sd_cycles, keep, &est) == Status::Ok) {
+        body[c] = est.u;
+        in = static_cast<ChannelMask>(in | bit(c));
+      } else if ((three & bit(c)) == 0U && (usable & bit(c)) != 0U) {
+        body[c] = ch.raw;  // a two-baseline channel as it is
+        in = static_cast<ChannelMask>(in | bit(c));
+      }
+    }
+    double sum = 0.0;
+    const std::size_t n = bits(in) >= kMinCrossCheck ? passing(s, in, three, keep, body, &sum) : 0U;
+    // The most channels consistent; of as many, the smallest statistics (a
+    // wrong baseline's step left in looks much like a rotation near the
+    // zenith, but not all over the sky).
+    if (n > best || (n == best && n > 0U && sum < best_sum)) {
+      best = n;
+      best_sum = sum;
+      best_k = k;
+    }
+  }
+  if (best_k == cap::kBaselines || best < kMinCrossCheck || best <= bits(usable)) {
+    return;
+  }
+  const auto b = static_cast<los::BaselineMask>(1U << best_k);
+  s.h->common = static_cast<los::BaselineMask>(s.h->common | b);
+  ++s.counters->common_faults;
+  s.tm->event<hal::EventId::BaselineFaultCommon>(s.t, b, best);
+  for (std::size_t c = 0; c < set.n; ++c) {
+    ChannelData& ch = set.channel[c];
+    if ((three & bit(c)) != 0U && drop_baselines(s.g, b, &ch)) {
+      ch.state = ChannelState::Usable;
     }
   }
 }
@@ -241,6 +235,9 @@ ChannelMask track_slips(const Screen& s, ChannelMask in) {
   Fit all;
   const bool have_all = solve_from(set, consistent, cap::kMaxChannels, &all);
   const std::uint32_t now = s.h->epochs;
+  // The common baselines' residuals: tested and failed, per baseline.
+  std::array<std::size_t, cap::kBaselines> common_tested{};
+  std::array<std::size_t, cap::kBaselines> common_failed{};
   for (std::size_t c = 0; c < set.n; ++c) {
     ChannelData& ch = set.channel[c];
     if (!has_measurement(ch) || ch.prn == 0U || ch.prn > cap::kMaxPrn) {
@@ -263,8 +260,13 @@ ChannelMask track_slips(const Screen& s, ChannelMask in) {
     los::BaselineMask restored = 0;
     for (std::size_t k = 0; k < cap::kBaselines; ++k) {
       const auto b = static_cast<los::BaselineMask>(1U << k);
-      if ((suspect & tracked & b) != 0U && r[k] * r[k] / p.variance(k) <= s.th.chi2[1]) {
+      const bool pass = r[k] * r[k] / p.variance(k) <= s.th.chi2[1];
+      if ((suspect & tracked & b) != 0U && pass) {
         restored = static_cast<los::BaselineMask>(restored | b);
+      }
+      if ((s.h->common & tracked & b) != 0U) {
+        ++common_tested[k];
+        common_failed[k] += pass ? 0U : 1U;
       }
     }
     // A slip: a jump of the residual since an epoch where the channel was consistent.
@@ -274,7 +276,7 @@ ChannelMask track_slips(const Screen& s, ChannelMask in) {
     for (std::size_t k = 0; k < cap::kBaselines && continued; ++k) {
       const auto b = static_cast<los::BaselineMask>(1U << k);
       const double d = r[k] - s.h->residual[ch.prn][k];
-      const bool both = (tracked & s.h->measured[ch.prn] & ~suspect & b) != 0U;
+      const bool both = (tracked & s.h->measured[ch.prn] & ~(suspect | s.h->common) & b) != 0U;
       // Two epochs' residuals, taken as independent: their variances add.
       const double v = p.variance(k) + s.h->variance[ch.prn][k];
       if (both && d * d / v > s.th.chi2[1]) {
@@ -303,6 +305,15 @@ ChannelMask track_slips(const Screen& s, ChannelMask in) {
     s.h->seen[ch.prn] = now;
     s.h->consistent[ch.prn] = (in & bit(c)) != 0U ? 1U : 0U;
   }
+  // A common baseline back when every channel that measured it agrees.
+  for (std::size_t k = 0; k < cap::kBaselines; ++k) {
+    const auto b = static_cast<los::BaselineMask>(1U << k);
+    if ((s.h->common & b) != 0U && common_tested[k] >= kMinCrossCheck && common_failed[k] == 0U) {
+      s.h->common = static_cast<los::BaselineMask>(s.h->common & ~b);
+      ++s.counters->baselines_restored;
+      s.tm->event<hal::EventId::BaselinesRestored>(s.t, 0U, b);
+    }
+  }
   return in;
 }
 
@@ -321,7 +332,16 @@ void screen_channels(const FdirContext& fdir, const hal::GpsTime& t, ChannelSet*
   ++history->epochs;
   const Screen s{fdir.geometry, th, t, channels, history, counters, fdir.tm};
   hold_out(s);
-  array_test(s);
+  ChannelMask three = 0;  // three-baseline LOS before the rigid-array test
+  for (std::size_t c = 0; c < channels->n; ++c) {
+    const ChannelData& ch = channels->channel[c];
+    if (ch.usable() && ch.baselines == los::kAllBaselines) {
+      three = static_cast<ChannelMask>(three | bit(c));
+    }
+  }
+  if (array_test(s) >= 2U) {
+    common_baseline(s, three);
+  }
   ChannelMask in = 0;
   for (std::size_t c = 0; c < channels->n; ++c) {
     if (channels->channel[c].usable()) {

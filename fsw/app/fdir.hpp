@@ -9,6 +9,10 @@
 //     chi-square with as many degrees of freedom as baselines; the worst
 //     channel over its threshold is excluded and the test repeated (at most
 //     kMaxChannels times), while three or more channels are left;
+//   - a common baseline: when two or more channels fail the rigid-array
+//     test, the baseline whose removal from every channel leaves the most
+//     channels consistent (and more than without) is held out on all of
+//     them (a line-bias step) until every channel's residual on it passes;
 //   - cycle slips: a baseline the receiver says slipped (format 1: slip
 //     count, lost-lock bit) or whose residual jumped since the previous
 //     epoch while the channel was consistent is held out (`suspect`) until
@@ -68,6 +72,7 @@ struct FdirHistory {
   // Back to no epoch, in place (a temporary would be a 2 KiB stack object).
   void reset();
   std::array<los::BaselineMask, cap::kMaxPrn + 1> suspect{};  // held out until consistent
+  los::BaselineMask common = 0;  // held out on every channel (a line-bias step)
 };
 
 // What the screening says of the epoch.

@@ -70,6 +70,7 @@ void FdirHistory::reset() {
     variance[p].fill(0.0);
   }
   suspect.fill(0U);
+  common = 0;
   measured.fill(0U);
 }
 

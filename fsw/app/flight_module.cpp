@@ -69,6 +69,7 @@ Status FlightModule::init(hal::Link* uplink, hal::Link* downlink, TickSource tic
   }
   scheduler::SchedulerParams sp;
   sp.frame_budget_ticks = kFrameBudgetUs;
+  sp.watchdog_ticks = kWatchdogUs;
   if (scheduler_.configure(sp, ticks != nullptr ? ticks : &no_ticks, tick_context) != Status::Ok) {
     return Status::InvalidArgument;
   }
@@ -82,7 +83,7 @@ Status FlightModule::init(hal::Link* uplink, hal::Link* downlink, TickSource tic
   counters_ = ModuleCounters{};
   history_ = TrackHistory{};  // no packet before this one
   assembler_.reset();
-  nv_attached_ = false;       // attach_nv() again after init()
+  nv_attached_ = false;  // attach_nv() again after init()
   nv_boot_ = NvBootReport{};
   nv_boot_pending_ = false;
   fdir_history_.reset();
@@ -217,6 +218,9 @@ void FlightModule::on_measurement(const hal::Measurement& m, std::uint32_t lost)
   }
   if (report.overrun) {
     tm_.event<hal::EventId::FrameOverrun>(m.time, report.frame_ticks);
+  }
+  if (report.watchdog) {
+    tm_.event<hal::EventId::FrameWatchdog>(m.time, report.watchdog_stage, report.watchdog_ticks);
   }
 }
 

@@ -42,6 +42,9 @@ namespace gpsatt::app {
 
 constexpr std::size_t kReadChunk = 1024;             // bytes read from the uplink a step
 constexpr std::uint64_t kFrameBudgetUs = 240000000;  // 240 s of the 300 s frame
+// The frame watchdog: past 230 s the frame's remaining stages are shed, so
+// that telemetry and housekeeping still end within the budget.
+constexpr std::uint64_t kWatchdogUs = 230000000;
 
 // A monotonic microsecond tick source for the stage timings (host: a steady
 // clock; target: the cycle counter scaled). May be null: timings then read zero.
@@ -175,9 +178,10 @@ class FlightModule {
   std::array<std::uint8_t, kNvStateBytes> nv_state_saved_{};
   bool nv_state_saved_valid_ = false;
   WindowMark nv_window_saved_{};
-  std::uint32_t nv_table_accepted_ = 0;  // the calibrator's candidates accepted at the last table save
-  bool nv_table_dirty_ = false;          // a table loaded by telecommand, not saved yet
-  bool nv_table_held_ = false;           // the table record holds the network in force
+  std::uint32_t nv_table_accepted_ =
+      0;                         // the calibrator's candidates accepted at the last table save
+  bool nv_table_dirty_ = false;  // a table loaded by telecommand, not saved yet
+  bool nv_table_held_ = false;   // the table record holds the network in force
   std::uint32_t nv_eph_accepted_ = 0;
   std::uint32_t nv_eph_unhealthy_ = 0;
   bool nv_eph_dirty_ = false;

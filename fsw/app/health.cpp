@@ -127,6 +127,8 @@ std::uint32_t health_value(hal::HealthField f, const HealthSources& s) {
       return s.scheduler.stage_overruns;
     case F::SchedStageFailures:
       return s.scheduler.stage_failures;
+    case F::SchedWatchdogExpiries:
+      return s.scheduler.watchdog_expiries;
     case F::StageMeasureRuns:
       return s.stages[stage_index(Stage::Measure)].runs;
     case F::StageMeasureOverruns:
@@ -231,6 +233,8 @@ std::uint32_t health_value(hal::HealthField f, const HealthSources& s) {
       return s.module.fdir.baselines_restored;
     case F::FdirChannelsHeldOut:
       return s.module.fdir.channels_held_out;
+    case F::FdirCommonFaults:
+      return s.module.fdir.common_faults;
     case F::FdirEpochsSuspect:
       return s.module.fdir.epochs_suspect;
     case F::EphAccepted:

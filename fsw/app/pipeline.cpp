@@ -27,27 +27,34 @@ void FlightModule::run_pipeline(const hal::Measurement& m, FrameData* frame) {
                        &frame->channels, &counters_.measure, &tm_);
   s.end_stage(stage_index(Stage::Measure), Status::Ok);  // an unusable epoch is no failure
 
-  if (frame->use == EpochUse::Usable) {
+  // The frame watchdog is asked before each stage the frame can do without:
+  // once it has expired, those left are shed (telemetry and housekeeping run).
+  if (frame->use == EpochUse::Usable && !s.watchdog_expired(stage_index(Stage::Los))) {
     s.begin_stage(stage_index(Stage::Los));
     compute_los(geometry_, &frame->channels, &counters_.los);
     s.end_stage(stage_index(Stage::Los), Status::Ok);
-
+  }
+  if (frame->use == EpochUse::Usable && !s.watchdog_expired(stage_index(Stage::RawAttitude))) {
     s.begin_stage(stage_index(Stage::RawAttitude));
     const FdirContext fdir{geometry_, fdir_thresholds_, &fdir_history_, &counters_.fdir, &tm_};
     raw_attitude(frame->epoch, params_, fdir, &frame->channels, &frame->suspect, &frame->raw);
     s.end_stage(stage_index(Stage::RawAttitude), Status::Ok);  // no solution: normal, flagged
+  }
+  if (frame->use == EpochUse::Usable) {
     if (!frame->raw.valid) {
       frame->use = EpochUse::NoSolution;
     }
   }
   account_epoch(*frame);
 
-  s.begin_stage(stage_index(Stage::Calibrate));
-  calibrate(frame->epoch, frame->channels, frame->suspect, &controller_, &tm_);
-  save_nv(frame->epoch.time);  // the store's writes, timed with the calibration (nv_save.cpp)
-  s.end_stage(stage_index(Stage::Calibrate), Status::Ok);
+  if (!s.watchdog_expired(stage_index(Stage::Calibrate))) {
+    s.begin_stage(stage_index(Stage::Calibrate));
+    calibrate(frame->epoch, frame->channels, frame->suspect, &controller_, &tm_);
+    save_nv(frame->epoch.time);  // the store's writes, timed with the calibration (nv_save.cpp)
+    s.end_stage(stage_index(Stage::Calibrate), Status::Ok);
+  }
 
-  if (frame->use == EpochUse::Usable) {
+  if (frame->use == EpochUse::Usable && !s.watchdog_expired(stage_index(Stage::Correct))) {
     s.begin_stage(stage_index(Stage::Correct));
     correct(params_, &controller_, &frame->channels, &frame->cal);
     s.end_stage(stage_index(Stage::Correct), Status::Ok);

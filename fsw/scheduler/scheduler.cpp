@@ -157,6 +157,24 @@ void Scheduler::end_stage(std::size_t i, Status result) {
   }
 }
 
+bool Scheduler::watchdog_expired(std::size_t next) {
+  if (!in_frame_ || params_.watchdog_ticks == 0) {
+    return false;
+  }
+  if (report_.watchdog) {
+    return true;
+  }
+  const std::uint64_t ticks = now() - frame_start_;  // modulo 2^64
+  if (ticks <= params_.watchdog_ticks) {
+    return false;
+  }
+  report_.watchdog = true;
+  report_.watchdog_stage = next;
+  report_.watchdog_ticks = ticks;
+  ++counters_.watchdog_expiries;
+  return true;
+}
+
 const FrameReport& Scheduler::end_frame() {
   GPSATT_ASSERT(in_frame_ && open_stage_ == kMaxStages);
   if (!in_frame_) {

@@ -61,6 +61,9 @@ struct SchedulerParams {
   double tolerance_s = 1.0;              // s, on the frame boundary and for duplicates
   double gap_factor = 1.5;               // periods beyond which epochs are missing
   std::uint64_t frame_budget_ticks = 0;  // a frame's stages together; 0 = none
+  // The frame watchdog: from begin_frame, the time after which the owner
+  // sheds the frame's remaining stages (watchdog_expired); 0 = none.
+  std::uint64_t watchdog_ticks = 0;
 };
 
 struct SchedulerCounters {
@@ -76,6 +79,7 @@ struct SchedulerCounters {
   std::uint32_t overruns = 0;  // frames over frame_budget_ticks
   std::uint32_t stage_overruns = 0;
   std::uint32_t stage_failures = 0;
+  std::uint32_t watchdog_expiries = 0;  // frames whose watchdog expired
 };
 
 // One epoch: its class, and for a frame that ran, its timing.
@@ -87,6 +91,9 @@ struct FrameReport {
   bool overrun = false;
   std::uint32_t stage_overruns = 0;
   std::uint32_t stage_failures = 0;
+  bool watchdog = false;             // the watchdog expired in this frame
+  std::size_t watchdog_stage = 0;    // the stage about to start when it did
+  std::uint64_t watchdog_ticks = 0;  // the frame's time then
 };
 
 class Scheduler {
@@ -110,6 +117,11 @@ class Scheduler {
   // left out, e.g. after an unusable epoch: its last_ticks read 0).
   void begin_stage(std::size_t i);
   void end_stage(std::size_t i, Status result);
+  // The frame watchdog, asked before stage `next` of the open frame: true
+  // once the frame has run longer than watchdog_ticks (the owner then
+  // leaves `next` and the stages it can do without out). The first
+  // expiry of a frame is counted and recorded in the report.
+  [[nodiscard]] bool watchdog_expired(std::size_t next);
   // Closes the frame: its time against the frame budget.
   const FrameReport& end_frame();
 

@@ -485,6 +485,45 @@ TEST(FlightModule, APowerOnStartsEveryCounterFromZero) {
   UNSIGNED_LONGS_EQUAL(0, g_module.counters().frames);
 }
 
+namespace {
+// A clock that races (1000 s a reading) for its first `g_racing` readings,
+// then creeps (1 us a reading).
+int g_racing = 0;
+std::uint64_t racing_then_creeping(void* context) {
+  auto* now = static_cast<std::uint64_t*>(context);
+  *now += g_racing > 0 ? 1000000000ULL : 1ULL;
+  g_racing -= g_racing > 0 ? 1 : 0;
+  return *now;
+}
+}  // namespace
+
+TEST(FlightModule, TheFrameWatchdogShedsTheRestOfALateFrameAndTheNextRunsWhole) {
+  static std::uint64_t now = 0;
+  g_racing = 4;  // begin_frame, measure's begin and end, the first watchdog check
+  CHECK(g_module.init(&g_up, &g_down, &racing_then_creeping, &now) == Status::Ok);
+  CHECK(g_up.put(measurement(300, 0)));
+  CHECK(g_up.put(measurement(600, 0)));
+  CHECK(run_to_end());
+  UNSIGNED_LONGS_EQUAL(2, g_module.counters().frames);
+  UNSIGNED_LONGS_EQUAL(1, g_module.schedule().counters().watchdog_expiries);
+  hal::TmEvent e;
+  LONGS_EQUAL(1, events_of(hal::EventId::FrameWatchdog, &e));
+  UNSIGNED_LONGS_EQUAL(2, e.n_args);
+  // The epoch has no position: the first stage it could shed is calibrate.
+  DOUBLES_EQUAL(static_cast<double>(gpsatt::app::stage_index(gpsatt::app::Stage::Calibrate)),
+                e.args[0], 0.0);
+  CHECK(e.args[1] > static_cast<double>(gpsatt::app::kWatchdogUs));
+  // Shed in the first frame, run in the second; telemetry and housekeeping in both.
+  const auto& sched = g_module.schedule();
+  UNSIGNED_LONGS_EQUAL(1,
+                       sched.stats(gpsatt::app::stage_index(gpsatt::app::Stage::Calibrate)).runs);
+  UNSIGNED_LONGS_EQUAL(2,
+                       sched.stats(gpsatt::app::stage_index(gpsatt::app::Stage::Telemetry)).runs);
+  UNSIGNED_LONGS_EQUAL(
+      2, sched.stats(gpsatt::app::stage_index(gpsatt::app::Stage::Housekeeping)).runs);
+  CHECK_FALSE(sched.report().watchdog);
+}
+
 // ------------------------------------------------------------ telecommands
 
 TEST(FlightModule, SetHiddenUnitsIsAcceptedAndResizesTheNetwork) {
@@ -536,8 +575,8 @@ TEST(FlightModule, AFormatOneChannelWithoutItsResolvedFlagIsNotTracking) {
   for (std::size_t c = 0; c < g_m.n_channels; ++c) {
     g_m.channels[c].antenna_status.fill(hal::kAntennaTracking);
   }
-  g_m.channels[0].flags = 0;                                 // PRN 1: not resolved
-  g_m.channels[1].flags = hal::kChannelAmbiguityResolved;   // PRN 2: resolved
+  g_m.channels[0].flags = 0;                               // PRN 1: not resolved
+  g_m.channels[1].flags = hal::kChannelAmbiguityResolved;  // PRN 2: resolved
   CHECK(g_up.put(g_m));
   CHECK(run_to_end());
   const gpsatt::app::MeasureCounters& m = g_module.counters().measure;

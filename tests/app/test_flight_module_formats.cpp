@@ -312,7 +312,7 @@ TEST(FlightModuleFormats, ACountedSlipExcludesItsBaselinesForTheEpochOfTheSlip) 
   }
 }
 
-TEST(FlightModuleFormats, ALineBiasStepIsDetectedInItsFirstEpochAndKeptOutOfTheWindow) {
+TEST(FlightModuleFormats, ALineBiasStepIsIsolatedToItsBaselineAndTheAttitudeKeepsFlowing) {
   Flight probe, f;
   fly(0, "", &probe);
   fly(0,
@@ -330,19 +330,31 @@ TEST(FlightModuleFormats, ALineBiasStepIsDetectedInItsFirstEpochAndKeptOutOfTheW
   }
   CHECK(first >= 3);
   CHECK(f.counters.fdir.array_failures > 0U);
+  // Baseline 2 held out on every channel: two-baseline LOS, an attitude
+  // every epoch, nothing in the window while it lasts.
+  LONGS_EQUAL(1, f.counters.fdir.common_faults);
+  LONGS_EQUAL(1, events_of(f, hal::EventId::BaselineFaultCommon));
+  for (const auto& e : f.events) {
+    if (e.id == static_cast<std::uint16_t>(hal::EventId::BaselineFaultCommon)) {
+      DOUBLES_EQUAL(2.0, e.args[0], 0.0);  // baseline 2 (bit 1)
+      DOUBLES_EQUAL(2100.0, seconds_of(e.time), 0.0);
+    }
+  }
+  LONGS_EQUAL(kEpochs, f.counters.raw_solutions);
   int during = 0;
   for (const auto& w : f.window) {
-    during += w.first >= 2100.0 && w.first < 3600.0 ? 1 : 0;
+    during += w.first >= 2100.0 && w.first < 3900.0 ? 1 : 0;
   }
   LONGS_EQUAL(0, during);
-  // After the step, the window takes every channel again.
+  // Restored when the step ends (3600 s); the window takes every channel
+  // again from the next epoch.
   int after = 0;
   int after_nominal = 0;
   for (const auto& w : f.window) {
-    after += w.first >= 3600.0 ? 1 : 0;
+    after += w.first >= 3900.0 ? 1 : 0;
   }
   for (const auto& w : probe.window) {
-    after_nominal += w.first >= 3600.0 ? 1 : 0;
+    after_nominal += w.first >= 3900.0 ? 1 : 0;
   }
   LONGS_EQUAL(after_nominal, after);
 }

@@ -1,0 +1,68 @@
+// The FDIR's measurement model (fdir_model.hpp).
+#include "fsw/app/fdir_model.hpp"
+
+#include "fsw/attitude/attitude.hpp"
+#include "fsw/core/constants.hpp"
+
+namespace gpsatt::app::fdir_model {
+
+bool solve_from(const ChannelSet& channels, ChannelMask in, std::size_t skip, Fit* fit,
+                const BodyLos* body) {
+  std::array<attitude::LosPair, cap::kMaxChannels> pairs{};
+  std::size_t n = 0;
+  for (std::size_t c = 0; c < channels.n; ++c) {
+    if (c == skip || (in & bit(c)) == 0U) {
+      continue;
+    }
+    pairs[n].body = body != nullptr ? (*body)[c] : channels.channel[c].raw;
+    pairs[n].ref = channels.channel[c].ref;
+    pairs[n].weight = 1.0;
+    ++n;
+  }
+  attitude::AttitudeSolution sol;
+  if (n < 2 || attitude::solve_wahba(pairs.data(), n, 1.0, &sol) != Status::Ok) {
+    return false;
+  }
+  fit->a = sol.a;
+  fit->f_inv = sol.covariance;
+  return true;
+}
+
+double Prediction::statistic(los::BaselineMask mask) const {
+  Mat3 cm = Mat3::Identity();
+  Vec3 rm = Vec3::Zero();
+  for (std::size_t i = 0; i < cap::kBaselines; ++i) {
+    if ((mask & (1U << i)) == 0U) {
+      continue;
+    }
+    const auto ii = static_cast<Eigen::Index>(i);
+    rm(ii) = r[i];
+    for (std::size_t j = 0; j < cap::kBaselines; ++j) {
+      if ((mask & (1U << j)) != 0U) {
+        cm(ii, static_cast<Eigen::Index>(j)) = c(ii, static_cast<Eigen::Index>(j));
+      }
+    }
+  }
+  return rm.dot(cm.inverse() * rm);  // C is positive definite: sigma > 0
+}
+
+void predict(const los::LosGeometry& g, const FdirThresholds& th, const ChannelData& ch,
+             const Fit& fit, Prediction* out) {
+  const Vec3 u = fit.a * ch.ref;
+  const double lambda = constants::kL1Wavelength;
+  Mat3 gm = Mat3::Zero();
+  for (std::size_t k = 0; k < cap::kBaselines; ++k) {
+    const auto row = static_cast<Eigen::Index>(k);
+    const Vec3 b(g.design(row, 0), g.design(row, 1), 0.0);
+    out->r[k] = ch.sd_cycles[k] - g.line_bias_cycles[k] - b.dot(u) / lambda;
+    gm.row(row) = u.cross(b).transpose() / lambda;
+  }
+  const double s2 = th.sigma_cycles * th.sigma_cycles;
+  // The LOS's (x, y) covariance is lambda^2 sigma^2 (H^T H)^-1 = lambda^2
+  // sigma^2 pinv pinv^T; its mean per axis is the angular variance.
+  const double su2 =
+      lambda * lambda * s2 * 0.5 * (g.pseudo_inverse * g.pseudo_inverse.transpose()).trace();
+  out->c = s2 * Mat3::Identity() + su2 * gm * fit.f_inv * gm.transpose();
+}
+
+}  // namespace gpsatt::app::fdir_model
