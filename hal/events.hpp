@@ -55,6 +55,7 @@ enum class EventId : std::uint16_t {
   BaselinesRestored = 32,
   BaselineFaultCommon = 33,
   FrameWatchdog = 34,
+  EphemerisInconsistent = 35,
 };
 
 // One numeric argument: what it is and its unit (or, for a code, the table
@@ -164,6 +165,10 @@ inline constexpr EventSpec kEventTable[] = {
     {EventId::FrameWatchdog, "frame watchdog expired: the frame's remaining stages shed (telemetry and housekeeping still run)",
      Severity::Error,
      {{{"first stage shed", "stage index, fsw/app/stages.hpp"}, {"frame time at expiry", "us"}}}},
+    {EventId::EphemerisInconsistent, "ephemeris refused: inconsistent with the set in force (kept)",
+     Severity::Warning,
+     {{{"PRN", "1..32"}, {"reason", "1 the same IODE with another orbit, 2 an orbit jump"},
+       {"jump", "m, 0 for reason 1"}}}},
 };
 // clang-format on
 

@@ -19,9 +19,10 @@
 namespace gpsatt::hal {
 
 // The layout version sent in the packet's first byte. Version 1 (16
-// counters, 64 bytes, no version byte) and versions 2 to 5 (before the
-// FDIR's and the frame watchdog's counters) are neither sent nor decoded.
-constexpr std::uint8_t kHealthVersion = 6;
+// counters, 64 bytes, no version byte) and versions 2 to 6 (before the
+// FDIR's and the frame watchdog's counters, before the ephemeris store's
+// consistency counters) are neither sent nor decoded.
+constexpr std::uint8_t kHealthVersion = 7;
 
 enum class HealthField : std::uint8_t {
   // The decoder (hal::Decoder): the uplink APIDs only (the flight decoder
@@ -152,6 +153,9 @@ enum class HealthField : std::uint8_t {
   EphStale,
   EphMissing,
   EphNotConverged,
+  EphIodeConflicts,
+  EphOrbitJumps,
+  EphSuspect,
   // The calibration window (phase_buffer::PhaseBufferCounters).
   WindowEpochsAdded,
   WindowEpochsOverwritten,

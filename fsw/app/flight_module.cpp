@@ -187,10 +187,19 @@ void FlightModule::on_navigation(const hal::Navigation& nav) {
 
 void FlightModule::on_ephemeris(const hal::Ephemeris& eph) {
   const ephemeris::BroadcastElements b = to_elements(eph);
-  if (ephemerides_.update(b) != Status::Ok) {
-    tm_.event<hal::EventId::EphemerisMissing>(eph.time,
-                                              eph.prn);  // counted by the store and telemetry
+  if (ephemerides_.update(b) == Status::Ok) {
+    return;
   }
+  // Counted by the store and telemetry.
+  const ephemeris::EphemerisRefusal why = ephemerides_.last_refusal();
+  if (why == ephemeris::EphemerisRefusal::IodeConflict ||
+      why == ephemeris::EphemerisRefusal::OrbitJump) {
+    const unsigned reason = why == ephemeris::EphemerisRefusal::IodeConflict ? 1U : 2U;
+    tm_.event<hal::EventId::EphemerisInconsistent>(eph.time, eph.prn, reason,
+                                                   ephemerides_.last_jump_m());
+    return;
+  }
+  tm_.event<hal::EventId::EphemerisMissing>(eph.time, eph.prn);
 }
 
 void FlightModule::on_attitude_reference(const hal::AttitudeReference& ref) {

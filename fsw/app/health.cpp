@@ -251,6 +251,12 @@ std::uint32_t health_value(hal::HealthField f, const HealthSources& s) {
       return s.ephemeris.missing;
     case F::EphNotConverged:
       return s.ephemeris.not_converged;
+    case F::EphIodeConflicts:
+      return s.ephemeris.iode_conflicts;
+    case F::EphOrbitJumps:
+      return s.ephemeris.orbit_jumps;
+    case F::EphSuspect:
+      return s.ephemeris.suspect;
     case F::WindowEpochsAdded:
       return s.window.epochs_added;
     case F::WindowEpochsOverwritten:

@@ -158,23 +158,70 @@ Status EphemerisStore::configure(const EphemerisStoreParams& params) {
   return Status::Ok;
 }
 
+Status EphemerisStore::refuse(EphemerisRefusal why, std::uint32_t* counter, Status s) {
+  ++*counter;
+  last_refusal_ = why;
+  return s;
+}
+
+namespace {
+
+bool same_orbit(const BroadcastElements& a, const BroadcastElements& b) {
+  return a.week == b.week && a.toe == b.toe && a.sqrtA == b.sqrtA && a.e == b.e && a.i0 == b.i0 &&
+         a.Omega0 == b.Omega0 && a.OmegaDot == b.OmegaDot && a.omega == b.omega && a.M0 == b.M0 &&
+         a.deltaN == b.deltaN && a.idot == b.idot && a.cuc == b.cuc && a.cus == b.cus &&
+         a.crc == b.crc && a.crs == b.crs && a.cic == b.cic && a.cis == b.cis;
+}
+
+}  // namespace
+
+EphemerisRefusal EphemerisStore::check_against_stored(std::size_t slot,
+                                                      const BroadcastElements& eph) {
+  if (!valid_[slot]) {
+    return EphemerisRefusal::None;
+  }
+  const BroadcastElements& old = sets_[slot];
+  const GpsTime at{eph.week, eph.toe};
+  SatelliteState before;
+  SatelliteState after;
+  if (satellite_position(old, at, &before) != Status::Ok ||
+      !(std::fabs(before.tk) <= params_.max_age_s)) {
+    return EphemerisRefusal::None;  // the stored set is too old to judge the new one
+  }
+  if (eph.iode == old.iode) {
+    return same_orbit(eph, old) ? EphemerisRefusal::None : EphemerisRefusal::IodeConflict;
+  }
+  if (satellite_position(eph, at, &after) != Status::Ok) {
+    return EphemerisRefusal::None;  // validate_elements passed: the new set's own position follows
+  }
+  last_jump_m_ = (after.r_ecef - before.r_ecef).norm();
+  return last_jump_m_ > kMaxOrbitJumpM ? EphemerisRefusal::OrbitJump : EphemerisRefusal::None;
+}
+
 Status EphemerisStore::update(const BroadcastElements& eph) {
+  last_jump_m_ = 0.0;
   if (eph.prn < 1 || eph.prn > cap::kMaxPrn) {
-    ++counters_.bad_prn;
-    return Status::OutOfRange;
+    return refuse(EphemerisRefusal::BadPrn, &counters_.bad_prn, Status::OutOfRange);
   }
   const std::size_t slot = static_cast<std::size_t>(eph.prn - 1);
   if (eph.health != 0) {
-    ++counters_.unhealthy;
     valid_[slot] = false;
-    return Status::Rejected;
+    return refuse(EphemerisRefusal::Unhealthy, &counters_.unhealthy, Status::Rejected);
   }
   if (validate_elements(eph) != Status::Ok) {
-    ++counters_.invalid;
-    return Status::InvalidArgument;
+    return refuse(EphemerisRefusal::Invalid, &counters_.invalid, Status::InvalidArgument);
+  }
+  const EphemerisRefusal why = check_against_stored(slot, eph);
+  if (why == EphemerisRefusal::IodeConflict || why == EphemerisRefusal::OrbitJump) {
+    suspect_[slot] = true;
+    return refuse(why,
+                  why == EphemerisRefusal::IodeConflict ? &counters_.iode_conflicts
+                                                        : &counters_.orbit_jumps,
+                  Status::Rejected);
   }
   sets_[slot] = eph;
   valid_[slot] = true;
+  suspect_[slot] = false;
   ++counters_.accepted;
   return Status::Ok;
 }
@@ -188,6 +235,10 @@ Status EphemerisStore::position(std::uint8_t prn, const GpsTime& t, SatelliteSta
   if (!valid_[slot]) {
     ++counters_.missing;
     return Status::NotReady;
+  }
+  if (suspect_[slot]) {
+    ++counters_.suspect;
+    return Status::Rejected;
   }
   SatelliteState state;
   const Status st = satellite_position(sets_[slot], t, &state);
@@ -227,7 +278,10 @@ bool EphemerisStore::get(std::uint8_t prn, BroadcastElements* out) const {
 
 void EphemerisStore::clear() {
   valid_.fill(false);
+  suspect_.fill(false);
   counters_ = EphemerisCounters{};
+  last_refusal_ = EphemerisRefusal::None;
+  last_jump_m_ = 0.0;
 }
 
 }  // namespace gpsatt::ephemeris

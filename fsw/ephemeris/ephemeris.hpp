@@ -82,10 +82,29 @@ struct EphemerisCounters {
   std::uint32_t stale = 0;          // |tk| over the limit at a query
   std::uint32_t missing = 0;        // query for a PRN without a set
   std::uint32_t not_converged = 0;  // Kepler iteration limit reached
+  std::uint32_t iode_conflicts = 0;  // a set with the stored one's IODE and another orbit: refused
+  std::uint32_t orbit_jumps = 0;     // a new IODE whose orbit jumps from the stored one: refused
+  std::uint32_t suspect = 0;         // positions refused: the PRN's latest set was inconsistent
 };
+
+// Consecutive broadcast sets of one satellite describe the same orbit: at the
+// new set's toe the two positions differ by the control segment's prediction
+// error, a few metres (IS-GPS-200 URA index 0-2 is 2.4-4.85 m). A jump over
+// this is a corrupted or foreign set (docs/faults.md, "Ephemeris checks").
+constexpr double kMaxOrbitJumpM = 100.0;
 
 struct EphemerisStoreParams {
   double max_age_s = 4.0 * 3600.0;  // s, largest |tk| a position may use
+};
+
+// Why the store refused the latest set it refused (for the owner's event).
+enum class EphemerisRefusal : std::uint8_t {
+  None = 0,
+  BadPrn,        // PRN outside 1..32
+  Invalid,       // fields non-finite or out of range
+  Unhealthy,     // health != 0
+  IodeConflict,  // the stored set's IODE with another orbit
+  OrbitJump,     // a new IODE whose orbit is more than kMaxOrbitJumpM from the stored set's
 };
 
 // The latest healthy broadcast set of each PRN 1..32.
@@ -98,6 +117,14 @@ class EphemerisStore {
   // Stores the set for its PRN, replacing the previous one. Refused and
   // counted: bad PRN (OutOfRange), invalid fields (InvalidArgument), unhealthy
   // (Rejected; the PRN's stored set is dropped too, the satellite is unusable).
+  // Checked against the stored set while that is within max_age_s of the new
+  // set's toe (Rejected, the stored set kept): the same IODE with other
+  // orbital elements (IodeConflict; a repeat of the stored set is accepted),
+  // or a new IODE whose position at its toe is more than kMaxOrbitJumpM from
+  // the stored set's (OrbitJump). Once the stored set is too old to compare,
+  // the next valid set is taken. After such a refusal the PRN is suspect:
+  // position() refuses it (Rejected, counted) until a set is taken, so that
+  // no measurement of a satellite whose broadcast cannot be trusted is used.
   [[nodiscard]] Status update(const BroadcastElements& eph);
 
   // ECEF position of a PRN at t. Counted failures: OutOfRange (bad PRN),
@@ -112,12 +139,22 @@ class EphemerisStore {
   // Forgets every set and zeroes the counters (the module's power-on).
   void clear();
   const EphemerisCounters& counters() const { return counters_; }
+  // The reason of the latest refusal of update() and, for OrbitJump, the jump (m).
+  EphemerisRefusal last_refusal() const { return last_refusal_; }
+  double last_jump_m() const { return last_jump_m_; }
 
  private:
   std::array<BroadcastElements, cap::kMaxPrn> sets_{};
   std::array<bool, cap::kMaxPrn> valid_{};
+  std::array<bool, cap::kMaxPrn> suspect_{};  // the latest set was refused as inconsistent
   EphemerisStoreParams params_{};
   EphemerisCounters counters_{};
+  EphemerisRefusal last_refusal_ = EphemerisRefusal::None;
+  double last_jump_m_ = 0.0;
+
+  Status refuse(EphemerisRefusal why, std::uint32_t* counter, Status s);
+  // Against the stored set of the slot: None (take it), IodeConflict or OrbitJump.
+  EphemerisRefusal check_against_stored(std::size_t slot, const BroadcastElements& eph);
 };
 
 }  // namespace gpsatt::ephemeris

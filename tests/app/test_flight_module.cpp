@@ -401,6 +401,33 @@ TEST(FlightModule, AnEphemerisTheStoreRefusesRaisesEphemerisMissingWithThePrn) {
   DOUBLES_EQUAL(7.0, e.args[0], 0.0);
 }
 
+// A broadcast set inconsistent with the one in force (docs/faults.md,
+// "Ephemeris checks") is refused with its own event, not EphemerisMissing:
+// the same IODE with another orbit (reason 1), then a new IODE 5 km off
+// (reason 2, with the jump).
+TEST(FlightModule, AnInconsistentEphemerisRaisesEphemerisInconsistentWithItsReason) {
+  const hal::Ephemeris good = ephemeris_at0(3, 0);
+  CHECK(g_up.put(good));
+  hal::Ephemeris bad = good;
+  bad.time = at(300);
+  bad.m0 += 5000.0 / (good.sqrt_a * good.sqrt_a);
+  CHECK(g_up.put(bad));
+  bad.time = at(600);
+  bad.iode = 6;
+  CHECK(g_up.put(bad));
+  CHECK(run_to_end());
+  UNSIGNED_LONGS_EQUAL(1, g_module.ephemerides().counters().accepted);
+  UNSIGNED_LONGS_EQUAL(1, g_module.ephemerides().counters().iode_conflicts);
+  UNSIGNED_LONGS_EQUAL(1, g_module.ephemerides().counters().orbit_jumps);
+  hal::TmEvent e;
+  LONGS_EQUAL(2, events_of(hal::EventId::EphemerisInconsistent, &e));
+  LONGS_EQUAL(0, events_of(hal::EventId::EphemerisMissing, nullptr));
+  UNSIGNED_LONGS_EQUAL(3, e.n_args);
+  DOUBLES_EQUAL(3.0, e.args[0], 0.0);
+  DOUBLES_EQUAL(2.0, e.args[1], 0.0);
+  DOUBLES_EQUAL(5000.0, e.args[2], 100.0);  // e = 0.01: the mean-anomaly offset, not exactly 5 km
+}
+
 // A NAVIGATION that puts the receiver on a satellite: that channel's
 // reference LOS cannot be formed (no direction from a point to itself), so
 // the channel is counted and left out; its neighbour, without ephemeris, is

@@ -1,1 +1,1 @@
-gpsatt_add_test(ephemeris SOURCES test_ephemeris.cpp test_ephemeris_errors.cpp)
+gpsatt_add_test(ephemeris SOURCES test_ephemeris.cpp test_ephemeris_errors.cpp test_ephemeris_consistency.cpp)

@@ -1,5 +1,5 @@
 # tools/gpsatt faults: docs/faults.md ("The fault campaign"). Sourced by tools/gpsatt.
-#:   tools/gpsatt faults [--ci] [--jobs N] [--out DIR] [--strict] [BASE.toml]   the fault campaign (issue 11): out/faults/summary.md
+#:   tools/gpsatt faults [--ci] [--only A,B] [--jobs N] [--out DIR] [--strict] [BASE.toml]   the fault campaign (issue 11): out/faults/summary.md
 
 # --- the fault campaign ----------------------------------------------------------
 # 1. The base scenario (default config/scenarios/thesis-unknown.toml; the mode
@@ -15,14 +15,15 @@
 
 cmd_faults() {
   cd "$ROOT"
-  local base="$ROOT/config/scenarios/thesis-unknown.toml" out="$ROOT/out/faults" jobs="" ci=0 strict=0 seen=0
+  local base="$ROOT/config/scenarios/thesis-unknown.toml" out="$ROOT/out/faults" jobs="" ci=0 strict=0 seen=0 only=""
   while [ $# -gt 0 ]; do
     case "$1" in
       --ci) ci=1 ;;
       --strict) strict=1 ;;
+      --only) [ -n "${2:-}" ] || die "faults: --only needs class names (docs/faults.md)"; only="$2"; shift ;;
       --jobs) [[ "${2:-}" =~ ^[1-9][0-9]*$ ]] || die "faults: --jobs needs a positive number"; jobs="$2"; shift ;;
       --out) [ -n "${2:-}" ] || die "faults: --out needs a directory"; out="$2"; shift ;;
-      -*) die "faults: unknown option '$1' (usage: tools/gpsatt faults [--ci] [--jobs N] [--out DIR] [--strict] [BASE.toml])" ;;
+      -*) die "faults: unknown option '$1' (usage: tools/gpsatt faults [--ci] [--only A,B] [--jobs N] [--out DIR] [--strict] [BASE.toml])" ;;
       *) [ "$seen" = 0 ] || die "faults: one base scenario expected (got '$base' and '$1')"; base="$1"; seen=1 ;;
     esac
     shift
@@ -41,6 +42,7 @@ cmd_faults() {
   rm -f "$out/sky/receiver.bin"
   local -a popt=()
   [ "$ci" = 1 ] && popt=(--ci)
+  [ -n "$only" ] && popt+=(--only "$only")
   "$PY" "$ROOT/tools/faults_campaign.py" plan "$out/sky" "$base" "$out/faults.toml" "${popt[@]}" >/dev/null || exit 2
   local dir="$out/campaign"
   mkdir -p "$dir"
