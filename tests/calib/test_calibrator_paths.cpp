@@ -172,6 +172,13 @@ TEST(CalibratorPaths, SamplesWithoutAUsableImageOrEpochAreSkippedAndCounted) {
   UNSIGNED_LONGS_EQUAL(kSamples - 5, g_cal.report().samples_used);
   UNSIGNED_LONGS_EQUAL(5, g_cal.report().samples_skipped);
   UNSIGNED_LONGS_EQUAL(0, g_cal.report().validation_samples);
+  // The fit's samples map back to the source's: the first usable one is
+  // source sample 5, the last the source's last; past the end, kMaxSamples.
+  const gpsatt::calib::WindowFit& fit = g_cal.fit();
+  UNSIGNED_LONGS_EQUAL(kSamples - 5, fit.sample_count());
+  UNSIGNED_LONGS_EQUAL(5, fit.source_index(0));
+  UNSIGNED_LONGS_EQUAL(kSamples - 1, fit.source_index(kSamples - 6));
+  UNSIGNED_LONGS_EQUAL(gpsatt::calib::WindowFit::kMaxSamples, fit.source_index(kSamples - 5));
   g_cal.abort_training();
 }
 
