@@ -39,14 +39,7 @@ void reset_module() {
 }
 
 bool run_to_end() {
-  for (int i = 0; i < 1000; ++i) {
-    const app::StepResult r = g_module.step();
-    if (r.end_of_stream) {
-      (void)g_module.finish();
-      return true;
-    }
-  }
-  return false;
+  return step_to_end(&g_module, 1000);
 }
 
 hal::GpsTime at(std::uint64_t seconds) {
@@ -67,16 +60,7 @@ hal::Measurement measurement_at(std::uint64_t seconds, std::uint8_t flags) {
 }
 
 int downlink_events(hal::EventId id, hal::TmEvent* last) {
-  int n = 0;
-  (void)for_each_tm_packet(&g_ground, g_down.bytes.data(), g_down.size, [&](const hal::Packet& p) {
-    if (p.apid == hal::Apid::TmEvent && p.body.tm_event.id == static_cast<std::uint16_t>(id)) {
-      ++n;
-      if (last != nullptr) {
-        *last = p.body.tm_event;
-      }
-    }
-  });
-  return n;
+  return events_in(&g_ground, g_down.bytes.data(), g_down.size, id, last);
 }
 
 }  // namespace gpsatt::test

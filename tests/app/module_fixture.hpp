@@ -29,6 +29,17 @@ void reset_module();
 // uplink did not end within 1000 steps.
 [[nodiscard]] bool run_to_end();
 
+// The same for any module: at most max_steps steps.
+inline bool step_to_end(app::FlightModule* m, int max_steps) {
+  for (int i = 0; i < max_steps; ++i) {
+    if (m->step().end_of_stream) {
+      (void)m->finish();
+      return true;
+    }
+  }
+  return false;
+}
+
 // GPS time `seconds` into week 1134.
 hal::GpsTime at(std::uint64_t seconds);
 

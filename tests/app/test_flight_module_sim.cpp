@@ -1,6 +1,7 @@
 // The flight module on the simulator's stream (host only: sim/ is ground
 // code), for what needs real geometry: channels the module can use.
 #include "fsw/app/flight_module.hpp"
+#include "tests/app/module_fixture.hpp"
 #include "hal/decoder.hpp"
 #include "hal/events.hpp"
 #include "sim/packet_writer.hpp"
@@ -38,13 +39,7 @@ void simulate(int epochs) {
 }
 
 void run_to_end() {
-  for (int i = 0; i < 10000; ++i) {
-    if (g_module.step().end_of_stream) {
-      (void)g_module.finish();
-      return;
-    }
-  }
-  FAIL("the uplink never ended");
+  CHECK_TEXT(gpsatt::test::step_to_end(&g_module, 10000), "the uplink never ended");
 }
 
 // Configures the module with a 2-epoch window and 1 LM iteration a frame
@@ -77,16 +72,7 @@ hal::Decoder g_ground;  // static storage: a decoder is large
 
 // The events of one id on the downlink; *last gets the latest.
 int events_of(hal::EventId id, hal::TmEvent* last) {
-  int n = 0;
-  (void)gpsatt::test::for_each_tm_packet(&g_ground, g_down.bytes.data(), g_down.size,
-                                         [&](const hal::Packet& p) {
-                                           if (p.apid == hal::Apid::TmEvent &&
-                                               p.body.tm_event.id == static_cast<std::uint16_t>(id)) {
-                                             ++n;
-                                             *last = p.body.tm_event;
-                                           }
-                                         });
-  return n;
+  return gpsatt::test::events_in(&g_ground, g_down.bytes.data(), g_down.size, id, last);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 // rebuilt in place (all its RAM lost), configured and initialised again,
 // and attached to the same device; the simulator goes on with its stream.
 #include "fsw/app/flight_module.hpp"
+#include "tests/app/module_fixture.hpp"
 #include "fsw/app/nv.hpp"
 #include "hal/decoder.hpp"
 #include "hal/events.hpp"
@@ -74,13 +75,7 @@ struct Stream {
 };
 
 void run_to_end() {
-  for (int i = 0; i < 100000; ++i) {
-    if (g_module.step().end_of_stream) {
-      (void)g_module.finish();
-      return;
-    }
-  }
-  FAIL("the uplink never ended");
+  CHECK_TEXT(gpsatt::test::step_to_end(&g_module, 100000), "the uplink never ended");
 }
 
 app::Params params(std::uint16_t window) {
@@ -104,18 +99,7 @@ void boot(const app::Params& p, bool store) {
 }
 
 int events_of(hal::EventId id, hal::TmEvent* last) {
-  int n = 0;
-  (void)gpsatt::test::for_each_tm_packet(&g_ground, g_down.bytes.data(), g_down.size,
-                                         [&](const hal::Packet& p) {
-                                           if (p.apid == hal::Apid::TmEvent &&
-                                               p.body.tm_event.id == static_cast<std::uint16_t>(id)) {
-                                             ++n;
-                                             if (last != nullptr) {
-                                               *last = p.body.tm_event;
-                                             }
-                                           }
-                                         });
-  return n;
+  return gpsatt::test::events_in(&g_ground, g_down.bytes.data(), g_down.size, id, last);
 }
 
 // The newest copy's payload offset of a record in the device (the slot with

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "hal/decoder.hpp"
+#include "hal/events.hpp"
 #include "hal/tm_checks.hpp"
 
 #include <cstddef>
@@ -28,6 +29,22 @@ std::size_t for_each_tm_packet(hal::Decoder* dec, const std::uint8_t* bytes, std
     f(dec->packet());
   }
   return packets;
+}
+
+// The TM_EVENT packets of one id in bytes[0, n); *last (if not null) gets
+// the latest.
+inline int events_in(hal::Decoder* dec, const std::uint8_t* bytes, std::size_t n, hal::EventId id,
+                     hal::TmEvent* last) {
+  int count = 0;
+  (void)for_each_tm_packet(dec, bytes, n, [&](const hal::Packet& p) {
+    if (p.apid == hal::Apid::TmEvent && p.body.tm_event.id == static_cast<std::uint16_t>(id)) {
+      ++count;
+      if (last != nullptr) {
+        *last = p.body.tm_event;
+      }
+    }
+  });
+  return count;
 }
 
 }  // namespace gpsatt::test

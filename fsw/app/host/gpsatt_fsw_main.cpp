@@ -109,6 +109,11 @@ double median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// "FILE: reason" of the last failed file operation.
+std::string io_error(const std::string& path) {
+  return path + ": " + std::strerror(errno != 0 ? errno : EIO);
+}
+
 // "" on success, else the file and the reason.
 std::string dump_calibration(const std::string& dir, const FlightModule& m) {
   const gpsatt::calib::Calibrator& c = m.calibration().calibrator();
@@ -117,14 +122,14 @@ std::string dump_calibration(const std::string& dir, const FlightModule& m) {
   errno = 0;
   std::ofstream set(set_path);
   if (!set) {
-    return set_path + ": " + std::strerror(errno != 0 ? errno : EIO);
+    return io_error(set_path);
   }
   // Where each sample came from: the window epoch's time and the PRN (the
   // fault campaign checks them against faults.csv, docs/faults.md).
   const std::string origin_path = dir + "/training_origin.csv";
   std::ofstream origin(origin_path);
   if (!origin) {
-    return origin_path + ": " + std::strerror(errno != 0 ? errno : EIO);
+    return io_error(origin_path);
   }
   set << "sample,validation,in_x,in_y,target_x,target_y\n";
   set.precision(17);
@@ -150,51 +155,37 @@ std::string dump_calibration(const std::string& dir, const FlightModule& m) {
   }
   set.close();
   origin.close();
-  if (!set) {
-    return set_path + ": " + std::strerror(errno != 0 ? errno : EIO);
+  if (!set || !origin) {
+    return io_error(!set ? set_path : origin_path);
   }
-  if (!origin) {
-    return origin_path + ": " + std::strerror(errno != 0 ? errno : EIO);
+  // The model in force: rbf.csv for the radial basis functions, else weights.csv.
+  const bool rbf_model = c.kind() == gpsatt::calib::CalibratorKind::Rbf;
+  const std::string m_path = dir + (rbf_model ? "/rbf.csv" : "/weights.csv");
+  std::ofstream f(m_path);
+  if (!f) {
+    return io_error(m_path);
   }
-  if (c.kind() == gpsatt::calib::CalibratorKind::Rbf) {
-    const std::string r_path = dir + "/rbf.csv";
-    std::ofstream r(r_path);
-    if (!r) {
-      return r_path + ": " + std::strerror(errno != 0 ? errno : EIO);
-    }
-    r.precision(17);
+  f.precision(17);
+  if (rbf_model) {
     const gpsatt::calib::Rbf& rbf = c.active_rbf();
-    r << "# radial basis functions (fsw/calib/rbf.hpp): Gaussians of width " << rbf.spacing()
+    f << "# radial basis functions (fsw/calib/rbf.hpp): Gaussians of width " << rbf.spacing()
       << " on the stereographic lattice of that spacing; out = p + sum c_k phi_k(p)\n"
       << "k,centre_x,centre_y,c_x,c_y\n";
     for (std::size_t k = 0; k < rbf.size(); ++k) {
       const gpsatt::Vec2 z = rbf.centre(k);
-      r << k << ',' << z.x() << ',' << z.y() << ',' << rbf.coefficients()[2 * k] << ','
+      f << k << ',' << z.x() << ',' << z.y() << ',' << rbf.coefficients()[2 * k] << ','
         << rbf.coefficients()[2 * k + 1] << '\n';
     }
-    r.close();
-    if (!r) {
-      return r_path + ": " + std::strerror(errno != 0 ? errno : EIO);
+  } else {
+    const gpsatt::calib::Mlp& net = c.active();
+    f << "# 2-" << net.hidden() << "-2 network, parameter layout of fsw/calib/mlp.hpp; input scale "
+      << gpsatt::calib::Mlp::kInputScale << "\nindex,value\n";
+    for (std::size_t p = 0; p < net.parameter_count(); ++p) {
+      f << p << ',' << net.parameters()[p] << '\n';
     }
-    return "";
   }
-  const std::string w_path = dir + "/weights.csv";
-  std::ofstream w(w_path);
-  if (!w) {
-    return w_path + ": " + std::strerror(errno != 0 ? errno : EIO);
-  }
-  w.precision(17);
-  const gpsatt::calib::Mlp& net = c.active();
-  w << "# 2-" << net.hidden() << "-2 network, parameter layout of fsw/calib/mlp.hpp; input scale "
-    << gpsatt::calib::Mlp::kInputScale << "\nindex,value\n";
-  for (std::size_t p = 0; p < net.parameter_count(); ++p) {
-    w << p << ',' << net.parameters()[p] << '\n';
-  }
-  w.close();
-  if (!w) {
-    return w_path + ": " + std::strerror(errno != 0 ? errno : EIO);
-  }
-  return "";
+  f.close();
+  return f ? "" : io_error(m_path);
 }
 
 }  // namespace
@@ -207,39 +198,31 @@ int main(int argc, char** argv) {
   std::string table_format;
   std::string nv_path;
   std::string ground_first;
+  // Every option takes one value.
+  const struct {
+    const char* name;
+    std::string* value;
+  } options[] = {{"--link", &link_spec},           {"--tm", &tm_path},
+                 {"--params", &params_path},       {"--dump-calibration", &dump_dir},
+                 {"--ground-first", &ground_first}, {"--nv", &nv_path},
+                 {"--param-table", &table_format}};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    auto value = [&](std::string* out) {
-      if (i + 1 >= argc) {
-        return false;
-      }
-      *out = argv[++i];
-      return true;
-    };
-    bool ok = true;
-    if (a == "--link") {
-      ok = value(&link_spec);
-    } else if (a == "--tm") {
-      ok = value(&tm_path);
-    } else if (a == "--params") {
-      ok = value(&params_path);
-    } else if (a == "--dump-calibration") {
-      ok = value(&dump_dir);
-    } else if (a == "--ground-first") {
-      ok = value(&ground_first);
-    } else if (a == "--nv") {
-      ok = value(&nv_path);
-    } else if (a == "--param-table") {
-      ok = value(&table_format);
-    } else if (a == "-h" || a == "--help") {
+    if (a == "-h" || a == "--help") {
       std::printf("%s", kUsage);
       return 0;
-    } else {
+    }
+    std::string* target = nullptr;
+    for (const auto& o : options) {
+      target = a == o.name ? o.value : target;
+    }
+    if (target == nullptr) {
       return usage("unknown argument '" + a + "'");
     }
-    if (!ok) {
+    if (i + 1 >= argc) {
       return usage("'" + a + "' needs a value");
     }
+    *target = argv[++i];
   }
   if (!table_format.empty()) {
     namespace ah = gpsatt::app::host;
