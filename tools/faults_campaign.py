@@ -97,13 +97,6 @@ def load_toml(path):
         return tomllib.load(f)
 
 
-def fnum(x):
-    try:
-        return float(x)
-    except (TypeError, ValueError):
-        return None
-
-
 # ------------------------------------------------------------------ plan
 
 def sky(sky_dir):
@@ -419,7 +412,7 @@ def report(cdir, out_dir, strict):
     runs = {}
     for r in plan_["runs"]:
         runs[(r["levels"]["fault"], r["levels"]["flight.calibration_mode"])] = Run(os.path.join(cdir, "runs", r["id"]))
-    classes = [c for c in ["nominal"] + list(info["classes"]) ]
+    classes = ["nominal"] + list(info["classes"])
     modes = [m for m in MODES if ("nominal", m) in runs]
     res = {}
     failed_runs = []
