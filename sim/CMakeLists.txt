@@ -23,6 +23,7 @@ add_library(gpsatt_sim STATIC
   simulator.cpp
   truth_writer.cpp
   packet_writer.cpp
+  rinex_writer.cpp
   faults_spec.cpp
   faults.cpp
   faults_link.cpp

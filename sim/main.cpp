@@ -1,11 +1,13 @@
-// gpsatt-sim --scenario FILE --out DIR [--link SPEC] [--reset-marker PATH]
+// gpsatt-sim --scenario FILE --out DIR [--link SPEC] [--reset-marker PATH] [--rinex]
 // gpsatt-sim --check FILE...   (validate scenario files only: one line per bad file)
 //
 // Writes DIR/scenario.toml (every default filled in), DIR/truth.csv,
 // DIR/multipath_grid.csv (the multipath field on a sky grid), DIR/faults.csv
 // (what the [[faults]] injected) and the receiver's packet stream to
 // DIR/receiver.bin or to the link. With --reset-marker, a `reset` fault is
-// handed to the harness (sim/faults_reset.hpp). Progress
+// handed to the harness (sim/faults_reset.hpp). With --rinex (MEASUREMENT
+// format 2 only), also DIR/rinex/antenna0..3.rnx and nav.rnx (RINEX 3.04,
+// sim/rinex.hpp). Progress
 // (simulated hours) on standard error. Exit status: 0 done, 2 bad scenario or
 // arguments, 1 any other failure.
 #include <cerrno>
@@ -21,6 +23,7 @@
 #include "sim/faults.hpp"
 #include "sim/faults_reset.hpp"
 #include "sim/packet_writer.hpp"
+#include "sim/rinex.hpp"
 #include "sim/scenario.hpp"
 #include "sim/simulator.hpp"
 #include "sim/truth_writer.hpp"
@@ -30,7 +33,7 @@ namespace {
 int usage(const char* msg) {
   std::fprintf(stderr,
                "gpsatt-sim: %s\nusage: gpsatt-sim --scenario FILE --out DIR [--link SPEC] "
-               "[--reset-marker PATH]\n"
+               "[--reset-marker PATH] [--rinex]\n"
                "       gpsatt-sim --check FILE...\n",
                msg);
   return 2;
@@ -57,10 +60,13 @@ int main(int argc, char** argv) {
     return argc == 2 ? usage("--check needs scenario files") : checkOnly(argc, argv);
   }
   std::string scenario_path, out_dir, link, reset_marker;
+  bool rinex = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if ((a == "--scenario" || a == "--out" || a == "--link" || a == "--reset-marker") &&
-        i + 1 < argc) {
+    if (a == "--rinex") {
+      rinex = true;
+    } else if ((a == "--scenario" || a == "--out" || a == "--link" || a == "--reset-marker") &&
+               i + 1 < argc) {
       const std::string v = argv[++i];
       (a == "--scenario" ? scenario_path
        : a == "--out"    ? out_dir
@@ -68,7 +74,8 @@ int main(int argc, char** argv) {
                          : reset_marker) = v;
     } else if (a == "--help" || a == "-h") {
       std::printf(
-          "usage: gpsatt-sim --scenario FILE --out DIR [--link SPEC] [--reset-marker PATH]\n");
+          "usage: gpsatt-sim --scenario FILE --out DIR [--link SPEC] [--reset-marker PATH] "
+          "[--rinex]\n");
       return 0;
     } else {
       return usage(("unknown or incomplete argument '" + a + "'").c_str());
@@ -83,6 +90,12 @@ int main(int argc, char** argv) {
     sc = loadScenario(scenario_path);
   } catch (const ScenarioError& e) {
     std::fprintf(stderr, "%s\n", e.line_text().c_str());
+    return 2;
+  }
+  if (rinex && sc.receiver_format != 2) {
+    std::fprintf(stderr,
+                 "gpsatt-sim: %s: --rinex needs [receiver] format = 2 (raw phase), not %d\n",
+                 scenario_path.c_str(), static_cast<int>(sc.receiver_format));
     return 2;
   }
   // "PATH: reason" of the last failed open or write (one line).
@@ -135,6 +148,14 @@ int main(int argc, char** argv) {
     FaultInjector faults(sc, &faults_csv);
     PacketWriter pw(*opened.link);
     pw.setFaults(&faults);
+    RinexWriter rinex_writer(out_dir + "/rinex");
+    if (rinex) {
+      std::filesystem::create_directories(out_dir + "/rinex", ec);
+      if (ec) {
+        throw std::runtime_error("cannot create " + out_dir + "/rinex: " + ec.message());
+      }
+      pw.setRinex(&rinex_writer);
+    }
     ResetHandshake handshake(reset_marker, opened.link->fd());
     int resets = 0;
     const double total_h = sim.epochCount() * sc.step_s / 3600.0;
@@ -159,6 +180,7 @@ int main(int argc, char** argv) {
       }
     }
     pw.finish();
+    rinex_writer.finish();
     truth.flush();
     faults_csv.flush();
     if (!truth || !faults_csv) {

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "hal/codec.hpp"
 #include "sim/constants.hpp"
 #include "sim/faults.hpp"
+#include "sim/rinex.hpp"
 
 namespace gpsatt::sim {
 
@@ -29,6 +31,15 @@ void PacketWriter::send(const P& packet, hal::Apid apid) {
   P p = packet;
   if (faults_ != nullptr) {
     faults_->retime(apid, &p.time);
+  }
+  if (rinex_ != nullptr) {
+    if constexpr (std::is_same_v<P, hal::Measurement>) {
+      rinex_->measurement(p);
+    } else if constexpr (std::is_same_v<P, hal::Ephemeris>) {
+      rinex_->ephemeris(p);
+    } else if constexpr (std::is_same_v<P, hal::Navigation>) {
+      rinex_->navigation(p);
+    }
   }
   std::uint8_t buf[hal::kMaxPacketBytes];
   std::uint16_t& seq = seq_[hal::apid_index(apid)];
@@ -90,7 +101,8 @@ void PacketWriter::trackAcquisitions(const Scenario& sc, const EpochTruth& ep) {
   tracked_ = now;
 }
 
-void PacketWriter::fillChannel(const EpochTruth& ep, std::size_t i, hal::MeasurementChannel* c) {
+void PacketWriter::fillChannel(const Simulator& sim, const EpochTruth& ep, std::size_t i,
+                               hal::MeasurementChannel* c) {
   const ChannelTruth& t = ep.channels[i];
   const auto prn = static_cast<std::size_t>(t.prn);
   c->prn = static_cast<std::uint8_t>(t.prn);
@@ -113,15 +125,25 @@ void PacketWriter::fillChannel(const EpochTruth& ep, std::size_t i, hal::Measure
     }
     return;
   }
-  // Format 2: phi_a = rho / lambda + N_a (+ sd_a for a slave), so that
-  // phi_k - phi_0 - (N_k - N_0) is sd_k to the rounding of ~1e8 cycles.
-  const double rho = (t.gps - ep.user.r).norm();
-  const double base = rho / k::kL1Wavelength;
+  // Format 2: phi_a = -rho / lambda + N_a (+ sd_a for a slave), so that
+  // phi_k - phi_0 - (N_k - N_0) is sd_k to the rounding of ~1e8 cycles. The
+  // received carrier's phase falls as the range grows (sd_k = b_k . u /
+  // lambda is antenna k nearer the satellite); RINEX's L1C is -phi. rho is
+  // the range a receiver measures: from the satellite's position at the
+  // transmission time (light time, in the inertial frame, so the Earth's
+  // rotation during it is in) to antenna 0 at the time tag.
+  double rho = (t.gps - ep.user.r).norm();
+  for (int it = 0; it < 3; ++it) {
+    rho = (sim.gpsPosition(t.sat_index, ep.t - rho / k::kSpeedOfLight) - ep.user.r).norm();
+  }
+  const double base = -rho / k::kL1Wavelength;
   for (std::size_t a = 0; a < hal::kAntennas; ++a) {
     const double own = base + integer_[prn][a];
     c->phase_cycles[a] = a == 0 ? own : own + t.sd.sd_cycles[a - 1];
-    const bool in_range = rho >= hal::kMinPseudorangeM && rho <= hal::kMaxPseudorangeM;
-    c->pseudorange_m[a] = in_range ? rho : 0.0;
+    // Each antenna's own geometric range: antenna k is b_k . u nearer.
+    const double r = a == 0 ? rho : rho - t.sd.geometric_cycles[a - 1] * k::kL1Wavelength;
+    const bool in_range = r >= hal::kMinPseudorangeM && r <= hal::kMaxPseudorangeM;
+    c->pseudorange_m[a] = in_range ? r : 0.0;
   }
 }
 
@@ -212,7 +234,7 @@ void PacketWriter::writeEpoch(Simulator& sim, const EpochTruth& ep) {
   m.format = format_;
   m.n_channels = static_cast<std::uint8_t>(ep.channels.size());
   for (std::size_t i = 0; i < ep.channels.size() && i < hal::kMaxChannels; ++i) {
-    fillChannel(ep, i, &m.channels[i]);
+    fillChannel(sim, ep, i, &m.channels[i]);
   }
   if (faults_ != nullptr) {
     faults_->measurement(&m);

@@ -8,10 +8,12 @@
 // MEASUREMENT is in the scenario's [receiver] format (hal/ICD.md 3.1):
 //   0  version 1 (the default; its bytes are those of before version 2);
 //   1  per-antenna status, slip count, lock time; the single differences;
-//   2  the same block; per antenna the raw carrier phase (the geometric
-//      range in cycles, an integer per antenna drawn at acquisition from the
+//   2  the same block; per antenna the raw carrier phase (the received
+//      carrier's phase, which falls as the range grows: minus the geometric
+//      light-time range in cycles, an integer per antenna drawn at acquisition from the
 //      stream deriveSeed(seed, 3), the single difference on the slaves) and
-//      the pseudorange (the geometric range, 0 outside the ICD's bounds).
+//      the pseudorange (the antenna's light-time range, 0 outside the ICD's
+//      bounds).
 #pragma once
 
 #include <array>
@@ -31,6 +33,7 @@ constexpr double kReceiverCn0DbHz = 45.0;  // reported on every antenna (docs/me
 hal::GpsTime toHalTime(const GpsTime& t);
 
 class FaultInjector;
+class RinexWriter;
 
 class PacketWriter {
  public:
@@ -41,6 +44,9 @@ class PacketWriter {
   void setFaults(FaultInjector* faults) { faults_ = faults; }
   // At the end of the stream: what a fault still holds back goes out.
   void finish();
+  // Every NAVIGATION, EPHEMERIS and MEASUREMENT also goes to the RINEX
+  // files (sim/rinex.hpp), as encoded (after the faults); null: none.
+  void setRinex(RinexWriter* rinex) { rinex_ = rinex; }
 
   // Writes everything due at this epoch (call for every epoch in order,
   // after sim.next()). Throws std::runtime_error on an encode or link error.
@@ -54,11 +60,13 @@ class PacketWriter {
   void send(const P& p, hal::Apid apid);
   void writeBytes(const std::uint8_t* buf, std::size_t n);
 
-  void fillChannel(const EpochTruth& ep, std::size_t i, hal::MeasurementChannel* c);
+  void fillChannel(const Simulator& sim, const EpochTruth& ep, std::size_t i,
+                   hal::MeasurementChannel* c);
   void trackAcquisitions(const Scenario& sc, const EpochTruth& ep);
 
   hal::Link& link_;
   FaultInjector* faults_ = nullptr;
+  RinexWriter* rinex_ = nullptr;
   std::uint8_t format_ = hal::kFormatV1;
   // Per PRN (index = PRN): tracked at the previous epoch, when it was
   // acquired (s), and format 2's integer per antenna (cycles).

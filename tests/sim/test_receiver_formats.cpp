@@ -221,11 +221,13 @@ TEST(ReceiverFormats, FormatTwoSingleDifferencesMinusTheirIntegersAreFormatOnes)
         LONGS_EQUAL(hal::kAntennaTracking, y.antenna_status[i]);
         CHECK(y.pseudorange_m[i] >= hal::kMinPseudorangeM);
         CHECK(y.pseudorange_m[i] <= hal::kMaxPseudorangeM);
-        DOUBLES_EQUAL(y.pseudorange_m[0], y.pseudorange_m[i], 0.0);
+        // Each antenna's own range: antenna i is b_i . u nearer (the truth's geometric part).
+        const double geo = i == 0 ? 0.0 : raw.epochs[k].channels[c].sd.geometric_cycles[i - 1];
+        DOUBLES_EQUAL(y.pseudorange_m[0] - geo * 0.19029367279836487, y.pseudorange_m[i], 1e-7);
         LONGS_EQUAL(x.lock_time_s[i], y.lock_time_s[i]);
         DOUBLES_EQUAL(std::floor(t - first_seen[y.prn] + 1e-9), y.lock_time_s[i], 0.0);
-        // The phase is the range in cycles plus the integer: within 2^20 + 1 cycles.
-        CHECK(std::fabs(y.phase_cycles[0] - y.pseudorange_m[0] / 0.19029367279836487) < 1048577.0);
+        // The phase is minus the range in cycles plus the integer: within 2^20 + 1 cycles.
+        CHECK(std::fabs(y.phase_cycles[0] + y.pseudorange_m[0] / 0.19029367279836487) < 1048577.0);
       }
     }
   }

@@ -49,3 +49,8 @@ endif()
 # campaign whose answers are known: detection, training screening, p95 ratio, reset checks.
 add_test(NAME faults_report COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/test_faults_report.py)
 set_tests_properties(faults_report PROPERTIES LABELS "host")
+
+# RINEX 3 (docs/rinex.md): the simulator's files read back into its own packets, bad files.
+if(GPSATT_HOST_PROGRAMS AND TARGET gpsatt_rinex)
+  gpsatt_add_test(rinex SOURCES test_rinex.cpp LIBS gpsatt_rinex gpsatt_sim HOST_ONLY)
+endif()
