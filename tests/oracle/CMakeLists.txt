@@ -13,3 +13,16 @@ if(GPSATT_RTKLIB_INCLUDE AND GPSATT_HOST_PROGRAMS)
                              ENAGLO ENAQZS ENAGAL ENACMP ENAIRN NFREQ=5 NEXOBS=3)
   set_tests_properties(rtklib_oracle PROPERTIES LABELS "oracle;host")
 endif()
+
+# RTKLIB's moving base (rnx2rtkp) on the simulator's RINEX against the truth, with and without
+# the thesis multipath, and RTKLIB's own test data through gpsatt-rinex
+# (check_rtklib_movingbase.py; docs/ambiguity.md "RTKLIB moving base").
+if(GPSATT_RTKLIB_INCLUDE AND GPSATT_HOST_PROGRAMS AND TARGET gpsatt-sim AND TARGET gpsatt-rinex)
+  add_test(NAME rtklib_movingbase
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_rtklib_movingbase.py
+      --sim $<TARGET_FILE:gpsatt-sim> --reader $<TARGET_FILE:gpsatt-rinex>
+      --rtklib-src ${GPSATT_RTKLIB_INCLUDE}/..
+      --work ${CMAKE_CURRENT_BINARY_DIR}/movingbase
+      --report ${CMAKE_CURRENT_BINARY_DIR}/movingbase/report.json)
+  set_tests_properties(rtklib_movingbase PROPERTIES LABELS "oracle;host" TIMEOUT 300)
+endif()

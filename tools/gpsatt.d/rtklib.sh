@@ -1,5 +1,5 @@
 # tools/gpsatt test --rtklib: docs/ambiguity.md ("RTKLIB as an oracle"). Sourced by tools/gpsatt.
-#:   tools/gpsatt test --rtklib                RTKLIB (Debian's librtklib-dev, its header from apt-get source) as a test oracle: the flight ephemeris unit against eph2pos
+#:   tools/gpsatt test --rtklib                RTKLIB (Debian's librtklib-dev, its header from apt-get source) as a test oracle: the flight ephemeris unit against eph2pos; rnx2rtkp's moving base on the simulator's RINEX against the truth
 
 # --- RTKLIB as a test oracle -------------------------------------------------------
 # Debian's librtklib-dev ships /usr/lib/libRTKLib.so without rtklib.h; the
@@ -50,6 +50,6 @@ cmd_test_rtklib() {
   inc=$(rtklib_source) || exit 1
   say "rtklib: configuring preset host with GPSATT_RTKLIB_INCLUDE=${inc#"$ROOT"/}"
   cmake --preset host -S "$ROOT" -DGPSATT_RTKLIB_INCLUDE="$inc" >/dev/null
-  cmake --build "$ROOT/build/host" -j "$JOBS" --target test_rtklib_oracle gpsatt-sim gpsatt-fsw
+  cmake --build "$ROOT/build/host" -j "$JOBS" --target test_rtklib_oracle gpsatt-sim gpsatt-fsw gpsatt-rinex
   run_ctest host -L oracle
 }

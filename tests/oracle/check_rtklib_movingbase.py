@@ -1,0 +1,334 @@
+#!/usr/bin/env python3
+"""RTKLIB's moving-base solution of the simulator's RINEX against the truth
+(issue 15 item 5; docs/ambiguity.md "RTKLIB moving base").
+
+The simulator writes RINEX 3 for a format-2 scenario (gpsatt-sim --rinex);
+RTKLIB's rnx2rtkp (Debian's rtklib) solves each slave antenna as the rover
+against the master as a moving base, L1 only; every epoch's baseline (ENU at
+the base) is compared with the truth: the scenario's antenna-frame baseline
+turned into the body (misalignment), by the true attitude into the inertial
+frame and by the Earth's rotation into ECEF, then ENU at antenna 0.
+
+Also RTKLIB's own test data with gpsatt-rinex: its RINEX 2 file refused with
+the reader's one line, its u-blox log (converted to RINEX 3.04 by RTKLIB's
+convbin) read: the reader takes a real receiver's files.
+
+Test only: RTKLIB is never part of a flight target. Exit 0 when every check
+holds, 1 otherwise; the figures on standard output (and --report JSON).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tomllib
+
+OMEGA_E = 7.2921151467e-5  # rad/s, IS-GPS-200 (the simulator's frame convention)
+WGS84_A = 6378137.0
+WGS84_F = 1.0 / 298.257223563
+
+# RTKLIB processing options (rnx2rtkp -k). The simulator has no atmosphere,
+# no satellite or receiver clock error and no antenna phase-centre offsets.
+CONF = """pos1-posmode       =movingbase
+pos1-frequency     =l1
+pos1-soltype       =forward
+pos1-elmask        =10
+pos1-ionoopt       =off
+pos1-tropopt       =off
+pos1-sateph        =brdc
+pos1-navsys        =1
+pos1-dynamics      =off
+pos2-armode        =continuous
+pos2-arthres       =3
+pos2-rejionno      =1000
+stats-eratio1      =100000
+out-solformat      =enu
+out-outhead        =on
+"""
+# stats-eratio1: the code is weighted 1e5 times below the phase. RTKLIB's
+# point positioning (which gives the moving base) applies a broadcast
+# ionosphere the simulator does not have; metres of it in the code would
+# otherwise fail its chi-square test. The baseline comes from the phase.
+
+
+# The two worlds and their limits (least share of epochs fixed, RMS, p95 and
+# |mean| per ENU axis of the fixed baselines' error, m; most wrong fixes,
+# None: not held). docs/ambiguity.md
+# "RTKLIB moving base" derives them: each epoch is solved alone (no
+# dynamics), so its error is the double differences' error times the
+# geometry's dilution (PDOP 2..5 with the 5..9 satellites above 10 deg).
+# Noise only: a double difference has 2 x 0.5 mm = 1 mm, so a few mm RMS.
+# Thesis multipath: single differences carry 4.5..5.7 mm RMS, their
+# double differences about 7 mm, so about 2 cm RMS.
+WORLDS = [
+    ("no-multipath", "[multipath]\nenabled = false\n", (0.95, 0.005, 0.010, 0.002, 0)),
+    ("thesis-multipath", "", (0.75, 0.030, 0.050, 0.010, None)),
+]
+
+
+def mat_vec(m, v):
+    return [sum(m[i][k] * v[k] for k in range(3)) for i in range(3)]
+
+
+def transpose(m):
+    return [[m[j][i] for j in range(3)] for i in range(3)]
+
+
+def quat_matrix(w, x, y, z):
+    """Eigen's Quaterniond(w, x, y, z).toRotationMatrix(): reference -> body."""
+    return [[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+            [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+            [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]]
+
+
+def rotvec_matrix(r):
+    """Rotation by the rotation vector r (rad), Rodrigues."""
+    th = math.sqrt(sum(c * c for c in r))
+    if th == 0.0:
+        return [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
+    k = [c / th for c in r]
+    c, s, v = math.cos(th), math.sin(th), 1 - math.cos(th)
+    return [[c + k[0] * k[0] * v, k[0] * k[1] * v - k[2] * s, k[0] * k[2] * v + k[1] * s],
+            [k[1] * k[0] * v + k[2] * s, c + k[1] * k[1] * v, k[1] * k[2] * v - k[0] * s],
+            [k[2] * k[0] * v - k[1] * s, k[2] * k[1] * v + k[0] * s, c + k[2] * k[2] * v]]
+
+
+def inertial_to_ecef(t, v):
+    c, s = math.cos(OMEGA_E * t), math.sin(OMEGA_E * t)
+    return [c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2]]
+
+
+def ecef_to_enu(r_ecef, v):
+    """v in ECEF -> east, north, up at the geodetic latitude/longitude of r_ecef."""
+    x, y, z = r_ecef
+    lon = math.atan2(y, x)
+    p = math.hypot(x, y)
+    e2 = WGS84_F * (2 - WGS84_F)
+    lat = math.atan2(z, p * (1 - e2))
+    for _ in range(10):
+        n = WGS84_A / math.sqrt(1 - e2 * math.sin(lat) ** 2)
+        h = p / math.cos(lat) - n
+        lat = math.atan2(z, p * (1 - e2 * n / (n + h)))
+    sl, cl, sp, cp = math.sin(lon), math.cos(lon), math.sin(lat), math.cos(lat)
+    return [-sl * v[0] + cl * v[1],
+            -sp * cl * v[0] - sp * sl * v[1] + cp * v[2],
+            cp * cl * v[0] + cp * sl * v[1] + sp * v[2]]
+
+
+def truth_epochs(run_dir):
+    """t -> (A_true, antenna 0's inertial position) from truth.csv."""
+    out = {}
+    with open(os.path.join(run_dir, "truth.csv"), newline="") as f:
+        for row in csv.DictReader(f):
+            t = float(row["t_s"])
+            if t not in out:
+                q = [float(row[k]) for k in ("qw", "qx", "qy", "qz")]
+                out[t] = (quat_matrix(*q), [float(row[k]) for k in ("user_x", "user_y", "user_z")],
+                          [])
+            out[t][2].append(row)
+    return out
+
+
+def truth_baselines(run_dir):
+    with open(os.path.join(run_dir, "scenario.toml"), "rb") as f:
+        sc = tomllib.load(f)
+    arr = sc["array"]
+    m = rotvec_matrix([math.radians(d) for d in sc["attitude"]["misalignment_deg"]])
+    # Antenna frame -> body: b_body = M b_antenna (u_antenna = M^T u_body).
+    return [mat_vec(m, [a + d for a, d in zip(arr["baselines_m"][k], arr["baseline_error_m"][k])])
+            for k in range(3)], sc
+
+
+def read_pos(path, epoch_week, epoch_tow):
+    """rnx2rtkp's ENU solution: [(t since the scenario epoch, e, n, u, Q, ns, ratio)]."""
+    out = []
+    with open(path) as f:
+        for line in f:
+            if line.startswith("%") or not line.strip():
+                continue
+            p = line.split()
+            y, mo, d = (int(x) for x in p[0].split("/"))
+            hh, mm, ss = p[1].split(":")
+            days = (datetime_days(y, mo, d) - datetime_days(1980, 1, 6))
+            t_gps = days * 86400.0 + int(hh) * 3600 + int(mm) * 60 + float(ss)
+            t = t_gps - (epoch_week * 604800.0 + epoch_tow)
+            out.append((round(t, 3), float(p[2]), float(p[3]), float(p[4]), int(p[5]), int(p[6]),
+                        float(p[-1])))
+    return out
+
+
+def datetime_days(y, m, d):
+    import datetime
+    return datetime.date(y, m, d).toordinal()
+
+
+def percentile(xs, p):
+    s = sorted(xs)
+    if not s:
+        return float("nan")
+    k = max(0, min(len(s) - 1, int(math.ceil(p / 100.0 * len(s))) - 1))
+    return s[k]
+
+
+def moving_base(args, report, extra, limits):
+    """limits: WORLDS' tuple."""
+    work = args.work
+    os.makedirs(work, exist_ok=True)
+    scenario = os.path.join(work, "movingbase.toml")
+    with open(scenario, "w") as f:
+        f.write(f"""# tests/oracle/check_rtklib_movingbase.py: RTKLIB's moving base on the simulator's RINEX
+[scenario]
+name = "rtklib-movingbase"
+calibration_hours = {args.hours}
+evaluation_hours = 0.5
+step_s = {args.step}
+
+[attitude]
+profile = "nadir"
+
+[array]
+line_bias_cycles = [0.13, -0.27, 0.41]
+{extra}
+[receiver]
+format = 2
+""")
+    run = os.path.join(work, "run")
+    subprocess.run([args.sim, "--scenario", scenario, "--out", run, "--rinex"], check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    conf = os.path.join(work, "movingbase.conf")
+    with open(conf, "w") as f:
+        f.write(CONF)
+    baselines, sc = truth_baselines(run)
+    truth = truth_epochs(run)
+    lam = 2.99792458e8 / 1575.42e6
+    # The truth baseline is the one in the measurements: b . ref / lambda is
+    # the geometric part of every single difference (sd - mp - line bias - noise).
+    worst_geo = 0.0
+    samples = 0
+    for t, (a, _, rows) in truth.items():
+        for row in rows:
+            ref = [float(row[k]) for k in ("ref_x", "ref_y", "ref_z")]
+            for k in range(3):
+                b_in = mat_vec(transpose(a), baselines[k])
+                geo = sum(b_in[i] * ref[i] for i in range(3)) / lam
+                resid = (float(row[f"sd{k + 1}_cyc"]) - float(row[f"mp{k + 1}_cyc"]) -
+                         sc["array"]["line_bias_cycles"][k] - geo)
+                worst_geo = max(worst_geo, abs(resid))
+                samples += 1
+    report["truth_check_worst_cycles"] = worst_geo
+    report["truth_check_samples"] = samples
+    ok = worst_geo < 0.03  # white noise 0.5 mm per antenna: 0.0037 cycles in a single difference
+    week, tow = sc["scenario"]["start_gps_week"], sc["scenario"]["start_gps_seconds"]
+    r = os.path.join(run, "rinex")
+    report["slaves"] = {}
+    for k in (1, 2, 3):
+        pos = os.path.join(work, f"antenna{k}.pos")
+        subprocess.run([args.rnx2rtkp, "-k", conf, "-o", pos, os.path.join(r, f"antenna{k}.rnx"),
+                        os.path.join(r, "antenna0.rnx"), os.path.join(r, "nav.rnx")], check=True,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        sols = read_pos(pos, week, tow)
+        errs = {1: [], 2: []}
+        comp = {1: [[], [], []], 2: [[], [], []]}
+        for t, e, n, u, q, ns, ratio in sols:
+            if t not in truth or q not in errs:
+                continue
+            a, r_in, _ = truth[t]
+            b_ecef = inertial_to_ecef(t, mat_vec(transpose(a), baselines[k - 1]))
+            enu = ecef_to_enu(inertial_to_ecef(t, r_in), b_ecef)
+            d = [e - enu[0], n - enu[1], u - enu[2]]
+            errs[q].append(math.sqrt(sum(c * c for c in d)))
+            for i in range(3):
+                comp[q][i].append(d[i])
+        fixed = errs[1]
+        s = {
+            "epochs": len(truth),
+            "solutions": len(sols),
+            "fixed": len(fixed),
+            "float": len(errs[2]),
+            "fixed_rms_m": math.sqrt(sum(x * x for x in fixed) / len(fixed)) if fixed else None,
+            "fixed_p95_m": percentile(fixed, 95) if fixed else None,
+            "fixed_max_m": max(fixed) if fixed else None,
+            # A fix off by more than half a wavelength has a wrong integer.
+            "fixed_wrong": sum(1 for x in fixed if x > 0.5 * 0.19029367279836487),
+            "fixed_mean_enu_m": [sum(c) / len(c) for c in comp[1]] if fixed else None,
+            "fixed_rms_enu_m": [math.sqrt(sum(x * x for x in c) / len(c)) for c in comp[1]]
+            if fixed else None,
+            "float_rms_m": math.sqrt(sum(x * x for x in errs[2]) / len(errs[2])) if errs[2] else None,
+        }
+        report["slaves"][f"antenna{k}"] = s
+        share, rms, p95, mean, wrong = limits
+        ok = ok and bool(fixed) and s["fixed"] >= share * s["epochs"] and \
+            s["fixed_rms_m"] <= rms and s["fixed_p95_m"] <= p95 and \
+            all(abs(c) <= mean for c in s["fixed_mean_enu_m"]) and \
+            (wrong is None or s["fixed_wrong"] <= wrong)
+    return ok
+
+
+def rtklib_data(args, report):
+    """RTKLIB's own test data: its RINEX files are RINEX 2 (refused with the
+    reader's one line); its u-blox log converted by RTKLIB's convbin to
+    RINEX 3.04 (observation and navigation) is read by gpsatt-rinex."""
+    src = os.path.join(args.rtklib_src, "test", "data")
+    obs2 = os.path.join(src, "rinex", "07590920.05o")
+    nav2 = os.path.join(src, "rinex", "07590920.05n")
+    out = os.path.join(args.work, "rtklib-data")
+    shutil.rmtree(out, ignore_errors=True)
+    os.makedirs(out)
+    p = subprocess.run([args.reader, "--obs", obs2, obs2, obs2, obs2, "--nav", nav2, "--out",
+                        os.path.join(out, "x.bin")], capture_output=True, text=True)
+    refused = p.returncode == 2 and p.stderr.strip().endswith(
+        "07590920.05o:1: RINEX version 2.10: only RINEX 3 is read")
+    report["rinex2_refused"] = p.stderr.strip()
+    subprocess.run([args.convbin, "-r", "ubx", "-v", "3.04", "-d", out, "-o", "ubx.obs", "-n",
+                    "ubx.nav", "-tr", "2008/05/26", "00:00:00",
+                    os.path.join(src, "rcvraw", "ubx_20080526.ubx")], check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    obs3, nav3 = os.path.join(out, "ubx.obs"), os.path.join(out, "ubx.nav")
+    with open(obs3) as f:
+        epochs = sum(1 for line in f if line.startswith(">"))
+    # One antenna's file for all four (the log is a single-antenna receiver's).
+    p = subprocess.run([args.reader, "--obs", obs3, obs3, obs3, obs3, "--nav", nav3, "--out",
+                        os.path.join(out, "ubx.bin")], capture_output=True, text=True)
+    report["rtklib_ubx_epochs"] = epochs
+    report["rtklib_ubx_read"] = p.stderr.strip()
+    ok = refused and p.returncode == 0 and f": {epochs} epochs" in p.stderr
+    return ok
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sim", required=True)
+    ap.add_argument("--reader", required=True)
+    ap.add_argument("--rnx2rtkp", default="/usr/bin/rnx2rtkp")
+    ap.add_argument("--convbin", default="/usr/bin/convbin")
+    ap.add_argument("--rtklib-src", required=True, help="apt-get source rtklib's directory")
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--hours", type=float, default=2.5, help="calibration hours (+0.5 h eval)")
+    ap.add_argument("--step", type=float, default=60.0)
+    ap.add_argument("--report")
+    args = ap.parse_args()
+    report = {"worlds": {}}
+    ok_mb = True
+    base = args.work
+    for name, extra, limits in WORLDS:
+        args.work = os.path.join(base, name)
+        report["worlds"][name] = {}
+        ok = moving_base(args, report["worlds"][name], extra, limits)
+        report["worlds"][name]["ok"] = ok
+        ok_mb = ok_mb and ok
+    args.work = base
+    ok_data = rtklib_data(args, report)
+    print(json.dumps(report, indent=1))
+    if args.report:
+        with open(args.report, "w") as f:
+            json.dump(report, f, indent=1)
+    print("moving base:", "ok" if ok_mb else "FAILED", "| RTKLIB's RINEX data:",
+          "ok" if ok_data else "FAILED")
+    return 0 if ok_mb and ok_data else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
