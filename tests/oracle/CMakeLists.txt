@@ -15,12 +15,16 @@ if(GPSATT_RTKLIB_INCLUDE AND GPSATT_HOST_PROGRAMS)
 endif()
 
 # RTKLIB's moving base (rnx2rtkp) on the simulator's RINEX against the truth, with and without
-# the thesis multipath, and RTKLIB's own test data through gpsatt-rinex
+# the thesis multipath, and against the flight module's raw attitude of the format-1 twin
+# (telemetry) times the body baseline; RTKLIB's own test data through gpsatt-rinex
 # (check_rtklib_movingbase.py; docs/ambiguity.md "RTKLIB moving base").
-if(GPSATT_RTKLIB_INCLUDE AND GPSATT_HOST_PROGRAMS AND TARGET gpsatt-sim AND TARGET gpsatt-rinex)
+if(GPSATT_RTKLIB_INCLUDE AND GPSATT_HOST_PROGRAMS AND TARGET gpsatt-sim AND TARGET gpsatt-rinex
+   AND TARGET gpsatt-fsw AND TARGET gpsatt-tm)
   add_test(NAME rtklib_movingbase
     COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_rtklib_movingbase.py
       --sim $<TARGET_FILE:gpsatt-sim> --reader $<TARGET_FILE:gpsatt-rinex>
+      --fsw $<TARGET_FILE:gpsatt-fsw> --tm $<TARGET_FILE:gpsatt-tm>
+      --scenario-tool ${PROJECT_SOURCE_DIR}/tools/scenario_tool.py
       --rtklib-src ${GPSATT_RTKLIB_INCLUDE}/..
       --work ${CMAKE_CURRENT_BINARY_DIR}/movingbase
       --report ${CMAKE_CURRENT_BINARY_DIR}/movingbase/report.json)

@@ -2,6 +2,10 @@
 """RTKLIB's moving-base solution of the simulator's RINEX against the truth
 (issue 15 item 5; docs/ambiguity.md "RTKLIB moving base").
 
+With --fsw, also the format-1 twin of the scenario (the same truth and
+noise) flown by gpsatt-fsw: its raw attitude from the telemetry times the
+body baseline, against RTKLIB's baseline and against the truth.
+
 The simulator writes RINEX 3 for a format-2 scenario (gpsatt-sim --rinex);
 RTKLIB's rnx2rtkp (Debian's rtklib) solves each slave antenna as the rover
 against the master as a moving base, L1 only; every epoch's baseline (ENU at
@@ -165,6 +169,40 @@ def datetime_days(y, m, d):
     return datetime.date(y, m, d).toordinal()
 
 
+def rms_of(xs):
+    return math.sqrt(sum(x * x for x in xs) / len(xs)) if xs else None
+
+
+def flight_twin(args, scenario, run_f2, week, tow):
+    """The same scenario in format 1 (the same truth and noise streams,
+    sim/README.md), flown by gpsatt-fsw: t -> its raw attitude A (reference
+    -> body), from the telemetry (gpsatt-tm's attitude.csv)."""
+    with open(scenario) as f:
+        text = f.read().replace("format = 2", "format = 1")
+    twin = os.path.join(args.work, "format1.toml")
+    with open(twin, "w") as f:
+        f.write(text)
+    run = os.path.join(args.work, "format1")
+    subprocess.run([args.sim, "--scenario", twin, "--out", run], check=True,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    params = os.path.join(run, "params.toml")
+    subprocess.run([sys.executable, args.scenario_tool, "params", twin, params], check=True)
+    tm = os.path.join(run, "telemetry.bin")
+    subprocess.run([args.fsw, "--link", "file:" + os.path.join(run, "receiver.bin"), "--tm", tm,
+                    "--params", params], check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)
+    subprocess.run([args.tm, tm, "--out", os.path.join(run, "tm"), "--epoch-week", str(week),
+                    "--epoch-tow", str(tow)], check=True, stdout=subprocess.DEVNULL,
+                   stderr=subprocess.DEVNULL)
+    out = {}
+    with open(os.path.join(run, "tm", "attitude.csv"), newline="") as f:
+        for row in csv.DictReader(f):
+            if row["raw_valid"] == "1":
+                out[round(float(row["t_s"]), 3)] = quat_matrix(
+                    *(float(row[k]) for k in ("raw_qw", "raw_qx", "raw_qy", "raw_qz")))
+    return out
+
+
 def percentile(xs, p):
     s = sorted(xs)
     if not s:
@@ -223,6 +261,8 @@ format = 2
     ok = worst_geo < 0.03  # white noise 0.5 mm per antenna: 0.0037 cycles in a single difference
     week, tow = sc["scenario"]["start_gps_week"], sc["scenario"]["start_gps_seconds"]
     r = os.path.join(run, "rinex")
+    flight = flight_twin(args, scenario, run, week, tow) if args.fsw else {}
+    report["flight_raw_epochs"] = len(flight)
     report["slaves"] = {}
     for k in (1, 2, 3):
         pos = os.path.join(work, f"antenna{k}.pos")
@@ -232,13 +272,21 @@ format = 2
         sols = read_pos(pos, week, tow)
         errs = {1: [], 2: []}
         comp = {1: [[], [], []], 2: [[], [], []]}
+        vs_flight, flight_vs_truth = [], []
         for t, e, n, u, q, ns, ratio in sols:
             if t not in truth or q not in errs:
                 continue
             a, r_in, _ = truth[t]
             b_ecef = inertial_to_ecef(t, mat_vec(transpose(a), baselines[k - 1]))
-            enu = ecef_to_enu(inertial_to_ecef(t, r_in), b_ecef)
+            here = inertial_to_ecef(t, r_in)
+            enu = ecef_to_enu(here, b_ecef)
             d = [e - enu[0], n - enu[1], u - enu[2]]
+            if q == 1 and t in flight:
+                # The flight module's raw attitude times its body baseline.
+                fb = ecef_to_enu(here, inertial_to_ecef(
+                    t, mat_vec(transpose(flight[t]), sc["array"]["baselines_m"][k - 1])))
+                vs_flight.append(math.dist((e, n, u), fb))
+                flight_vs_truth.append(math.dist(fb, enu))
             errs[q].append(math.sqrt(sum(c * c for c in d)))
             for i in range(3):
                 comp[q][i].append(d[i])
@@ -257,6 +305,9 @@ format = 2
             "fixed_rms_enu_m": [math.sqrt(sum(x * x for x in c) / len(c)) for c in comp[1]]
             if fixed else None,
             "float_rms_m": math.sqrt(sum(x * x for x in errs[2]) / len(errs[2])) if errs[2] else None,
+            "vs_flight_epochs": len(vs_flight),
+            "vs_flight_rms_m": rms_of(vs_flight),
+            "flight_vs_truth_rms_m": rms_of(flight_vs_truth),
         }
         report["slaves"][f"antenna{k}"] = s
         share, rms, p95, mean, wrong = limits
@@ -264,6 +315,13 @@ format = 2
             s["fixed_rms_m"] <= rms and s["fixed_p95_m"] <= p95 and \
             all(abs(c) <= mean for c in s["fixed_mean_enu_m"]) and \
             (wrong is None or s["fixed_wrong"] <= wrong)
+        # RTKLIB against the flight module's raw attitude times the body
+        # baseline (the format-1 twin, at its 300 s frames): the difference of
+        # two independent errors, RTKLIB's the larger; 1.5 x its RMS limit
+        # for the scatter of the 30..35 frames' RMS.
+        if args.fsw:
+            ok = ok and s["vs_flight_epochs"] >= 0.5 * len(flight) and \
+                s["vs_flight_rms_m"] <= 1.5 * rms
     return ok
 
 
@@ -308,6 +366,9 @@ def main():
     ap.add_argument("--work", required=True)
     ap.add_argument("--hours", type=float, default=2.5, help="calibration hours (+0.5 h eval)")
     ap.add_argument("--step", type=float, default=60.0)
+    ap.add_argument("--fsw", help="gpsatt-fsw: also the format-1 twin's flight attitude")
+    ap.add_argument("--tm", help="gpsatt-tm (with --fsw)")
+    ap.add_argument("--scenario-tool", help="tools/scenario_tool.py (with --fsw)")
     ap.add_argument("--report")
     args = ap.parse_args()
     report = {"worlds": {}}

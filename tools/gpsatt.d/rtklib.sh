@@ -50,6 +50,6 @@ cmd_test_rtklib() {
   inc=$(rtklib_source) || exit 1
   say "rtklib: configuring preset host with GPSATT_RTKLIB_INCLUDE=${inc#"$ROOT"/}"
   cmake --preset host -S "$ROOT" -DGPSATT_RTKLIB_INCLUDE="$inc" >/dev/null
-  cmake --build "$ROOT/build/host" -j "$JOBS" --target test_rtklib_oracle gpsatt-sim gpsatt-fsw gpsatt-rinex
+  cmake --build "$ROOT/build/host" -j "$JOBS" --target test_rtklib_oracle gpsatt-sim gpsatt-fsw gpsatt-tm gpsatt-rinex
   run_ctest host -L oracle
 }
