@@ -54,3 +54,9 @@ set_tests_properties(faults_report PROPERTIES LABELS "host")
 if(GPSATT_HOST_PROGRAMS AND TARGET gpsatt_rinex)
   gpsatt_add_test(rinex SOURCES test_rinex.cpp LIBS gpsatt_rinex gpsatt_sim HOST_ONLY)
 endif()
+# The commands end to end: gpsatt-sim --rinex, gpsatt-rinex, the stream through gpsatt-fsw.
+if(GPSATT_HOST_PROGRAMS AND TARGET gpsatt-rinex AND TARGET gpsatt-sim AND TARGET gpsatt-fsw)
+  add_test(NAME rinex_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_rinex_cli.sh
+                                 $<TARGET_FILE_DIR:gpsatt-rinex> ${CMAKE_CURRENT_BINARY_DIR}/rinex_cli)
+  set_tests_properties(rinex_cli PROPERTIES LABELS "integration;host")
+endif()
