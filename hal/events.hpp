@@ -56,6 +56,9 @@ enum class EventId : std::uint16_t {
   BaselineFaultCommon = 33,
   FrameWatchdog = 34,
   EphemerisInconsistent = 35,
+  ArrayStepDetected = 36,
+  EpochOffGrid = 37,
+  EpochGridMoved = 38,
 };
 
 // One numeric argument: what it is and its unit (or, for a code, the table
@@ -169,6 +172,14 @@ inline constexpr EventSpec kEventTable[] = {
      Severity::Warning,
      {{{"PRN", "1..32"}, {"reason", "1 the same IODE with another orbit, 2 an orbit jump"},
        {"jump", "m, 0 for reason 1"}}}},
+    {EventId::ArrayStepDetected, "single differences stepped on one baseline on every channel (a line-bias step?): the epoch kept out of the calibration window (FDIR)",
+     Severity::Warning,
+     {{{"baseline most likely", "bit k-1 for baseline k"}, {"statistic over its threshold", "ratio, > 1"}}}},
+    {EventId::EpochOffGrid, "measurement epoch refused: its time tag is off the grid of the epochs before (a receiver time-tag jump?)",
+     Severity::Warning,
+     {{{"offset from the grid", "s"}, {"epochs off the grid in a row", event_unit::kCount}}}},
+    {EventId::EpochGridMoved, "measurement epochs on a new grid: accepted, the grid moved", Severity::Warning,
+     {{{"offset from the old grid", "s"}, {"epochs off the old grid in a row", event_unit::kCount}}}},
 };
 // clang-format on
 

@@ -21,8 +21,9 @@ namespace gpsatt::hal {
 // The layout version sent in the packet's first byte. Version 1 (16
 // counters, 64 bytes, no version byte) and versions 2 to 6 (before the
 // FDIR's and the frame watchdog's counters, before the ephemeris store's
-// consistency counters) are neither sent nor decoded.
-constexpr std::uint8_t kHealthVersion = 7;
+// consistency counters) and 7 (before the grid of the epochs and the
+// FDIR's common step test) are neither sent nor decoded.
+constexpr std::uint8_t kHealthVersion = 8;
 
 enum class HealthField : std::uint8_t {
   // The decoder (hal::Decoder): the uplink APIDs only (the flight decoder
@@ -74,12 +75,12 @@ enum class HealthField : std::uint8_t {
   // The scheduler (scheduler::SchedulerCounters).
   SchedFrames,
   SchedNominal,
-  SchedLate,
+  SchedRegrids,
   SchedGaps,
   SchedMissingEpochs,
   SchedDuplicates,
   SchedBackwards,
-  SchedEarly,
+  SchedOffGrid,
   SchedInvalid,
   SchedFrameOverruns,
   SchedStageOverruns,
@@ -145,6 +146,7 @@ enum class HealthField : std::uint8_t {
   FdirChannelsHeldOut,
   FdirCommonFaults,
   FdirEpochsSuspect,
+  FdirArraySteps,
   // The ephemeris store (ephemeris::EphemerisCounters).
   EphAccepted,
   EphBadPrn,

@@ -50,6 +50,7 @@ struct FdirCounters {
   std::uint32_t channels_held_out = 0;       // channel-epochs with held-out baselines
   std::uint32_t common_faults = 0;           // epochs a baseline was held out on every channel
   std::uint32_t epochs_suspect = 0;          // a channel excluded, fewer than 3 LOS left
+  std::uint32_t array_steps = 0;             // epochs stepped on one baseline, every channel
 };
 
 struct ModuleCounters {

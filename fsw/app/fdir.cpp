@@ -180,6 +180,89 @@ void common_baseline(const Screen& s, ChannelMask three) {
   }
 }
 
+// The step test of baseline k over the channels of `in` with all three
+// baselines measured and none held out for a slip: the attitude from their
+// LOS without k, and the sum of their residuals on k against it, whose
+// variance is the single differences' n sigma^2 and the fit's attitude
+// error seen on all of them at once, sigma_u^2 g^T F^-1 g (g the sum of the
+// channels' rows (A s x b_k) / lambda, sigma_u^2 the angular variance of a
+// LOS from the other two baselines). A step on k is in the sum whole: no
+// attitude takes it up, as it can a common step left in every LOS. The
+// statistic over its threshold, chi-square with one degree of freedom;
+// -1 when fewer than kMinCrossCheck channels take part.
+double step_ratio(const Screen& s, ChannelMask in, std::size_t k) {
+  const ChannelSet& set = *s.channels;
+  if (!s.g.pair_valid[k]) {
+    return -1.0;
+  }
+  const auto keep = static_cast<los::BaselineMask>(los::kAllBaselines & ~(1U << k));
+  BodyLos body{};
+  ChannelMask part = 0;
+  for (std::size_t c = 0; c < set.n; ++c) {
+    const ChannelData& ch = set.channel[c];
+    los::LosEstimate est;
+    if ((in & bit(c)) != 0U && ch.prn != 0U && ch.prn <= cap::kMaxPrn &&
+        (ch.tracked & ~s.h->suspect[ch.prn] & los::kAllBaselines) == los::kAllBaselines &&
+        los::estimate_los_from(s.g, ch.sd_cycles, keep, &est) == Status::Ok) {
+      body[c] = est.u;
+      part = static_cast<ChannelMask>(part | bit(c));
+    }
+  }
+  Fit fit;
+  if (bits(part) < kMinCrossCheck || !solve_from(set, part, cap::kMaxChannels, &fit, &body)) {
+    return -1.0;
+  }
+  const double lambda = constants::kL1Wavelength;
+  const auto kk = static_cast<Eigen::Index>(k);
+  const Vec3 b(s.g.design(kk, 0), s.g.design(kk, 1), 0.0);
+  double sum = 0.0;
+  Vec3 g = Vec3::Zero();
+  for (std::size_t c = 0; c < set.n; ++c) {
+    if ((part & bit(c)) != 0U) {
+      const ChannelData& ch = set.channel[c];
+      const Vec3 u = fit.a * ch.ref;
+      sum += ch.sd_cycles[k] - s.g.line_bias_cycles[k] - b.dot(u) / lambda;
+      g += u.cross(b) / lambda;
+    }
+  }
+  const Mat2& pair = s.g.pair_inverse[k];
+  const double s2 = s.th.sigma_cycles * s.th.sigma_cycles;
+  const double su2 = lambda * lambda * s2 * 0.5 * (pair * pair.transpose()).trace();
+  const double var = static_cast<double>(bits(part)) * s2 + su2 * g.dot(fit.f_inv * g);
+  return sum * sum / var / s.th.chi2[1];
+}
+
+// A step common to every channel on one baseline, too small for any
+// channel's own test (a line-bias step of a tenth of a cycle): step_ratio
+// of each baseline not held out. Over its threshold, the epoch's LOS are
+// suspect and none of its samples enters the window; no baseline is held
+// out, since which one stepped is barely observable without the attitude:
+// the rigid array's one redundancy sees a step on any baseline alike, and a
+// step left in every LOS is mostly taken up by the attitude (docs/faults.md
+// "FDIR"). True when the epoch is suspect; the most likely baseline and
+// its statistic go to the event.
+bool common_step(const Screen& s, ChannelMask in) {
+  std::size_t worst = cap::kBaselines;
+  double worst_ratio = 1.0;
+  for (std::size_t k = 0; k < cap::kBaselines; ++k) {
+    if ((s.h->common & (1U << k)) != 0U) {
+      continue;  // held out already: not in any LOS
+    }
+    const double ratio = step_ratio(s, in, k);
+    if (ratio > worst_ratio) {
+      worst_ratio = ratio;
+      worst = k;
+    }
+  }
+  if (worst == cap::kBaselines) {
+    return false;
+  }
+  ++s.counters->array_steps;
+  s.tm->event<hal::EventId::ArrayStepDetected>(s.t, static_cast<los::BaselineMask>(1U << worst),
+                                               worst_ratio);
+  return true;
+}
+
 // The leave-one-out isolation: the consistent set left.
 ChannelMask isolate(const Screen& s, ChannelMask in) {
   const ChannelSet& set = *s.channels;
@@ -349,6 +432,7 @@ void screen_channels(const FdirContext& fdir, const hal::GpsTime& t, ChannelSet*
     }
   }
   in = isolate(s, in);
+  const bool stepped = common_step(s, in);
   in = track_slips(s, in);
   const std::size_t before = channels->n_usable;  // as the los stage left them
   channels->n_usable = bits(in);
@@ -357,6 +441,7 @@ void screen_channels(const FdirContext& fdir, const hal::GpsTime& t, ChannelSet*
   if (out->suspect) {
     ++counters->epochs_suspect;
   }
+  out->suspect = out->suspect || stepped;
 }
 
 }  // namespace gpsatt::app

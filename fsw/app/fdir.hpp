@@ -13,6 +13,11 @@
 //     test, the baseline whose removal from every channel leaves the most
 //     channels consistent (and more than without) is held out on all of
 //     them (a line-bias step) until every channel's residual on it passes;
+//   - a small step common to every channel on one baseline: the sum of
+//     the channels' residuals on it against the attitude from their other
+//     two baselines, chi-square with 1 degree of freedom; the epoch is
+//     suspect (kept out of the window), no baseline held out (which one
+//     stepped is barely observable: docs/faults.md "FDIR" 3c);
 //   - cycle slips: a baseline the receiver says slipped (format 1: slip
 //     count, lost-lock bit) or whose residual jumped since the previous
 //     epoch while the channel was consistent is held out (`suspect`) until
@@ -97,7 +102,7 @@ struct FdirContext {
 // Screens the Usable channels of the epoch (states Usable -> Excluded; a
 // channel whose held-out baselines leave two may stay Usable on those),
 // updates the history and counts; raises ChannelInconsistent,
-// CycleSlipDetected and BaselinesRestored. With fewer than three Usable
+// CycleSlipDetected, BaselinesRestored and ArrayStepDetected. With fewer than three Usable
 // channels no leave-one-out test runs (the rigid-array test and the
 // held-out baselines still apply).
 void screen_channels(const FdirContext& fdir, const hal::GpsTime& t, ChannelSet* channels,

@@ -211,9 +211,17 @@ void FlightModule::on_attitude_reference(const hal::AttitudeReference& ref) {
 void FlightModule::on_measurement(const hal::Measurement& m, std::uint32_t lost) {
   tm_.begin_frame();
   if (scheduler_.begin_frame(continuous_seconds(m.time)) != Status::Ok) {
-    // A duplicated, backwards or off-boundary epoch: counted by the scheduler.
+    // A duplicated, backwards or off-grid epoch: counted by the scheduler.
     ++counters_.epochs_refused;
+    const scheduler::FrameReport& refused = scheduler_.report();
+    if (refused.epoch_class == scheduler::EpochClass::OffGrid) {
+      tm_.event<hal::EventId::EpochOffGrid>(m.time, refused.grid_offset_s, refused.off_grid_run);
+    }
     return;
+  }
+  if (scheduler_.report().epoch_class == scheduler::EpochClass::Regrid) {
+    const scheduler::FrameReport& moved = scheduler_.report();
+    tm_.event<hal::EventId::EpochGridMoved>(m.time, moved.grid_offset_s, moved.off_grid_run);
   }
   ++counters_.frames;
   run_pipeline(m, &frame_);

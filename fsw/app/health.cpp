@@ -107,8 +107,8 @@ std::uint32_t health_value(hal::HealthField f, const HealthSources& s) {
       return s.scheduler.frames;
     case F::SchedNominal:
       return s.scheduler.nominal;
-    case F::SchedLate:
-      return s.scheduler.late;
+    case F::SchedRegrids:
+      return s.scheduler.regrids;
     case F::SchedGaps:
       return s.scheduler.gaps;
     case F::SchedMissingEpochs:
@@ -117,8 +117,8 @@ std::uint32_t health_value(hal::HealthField f, const HealthSources& s) {
       return s.scheduler.duplicates;
     case F::SchedBackwards:
       return s.scheduler.backwards;
-    case F::SchedEarly:
-      return s.scheduler.early;
+    case F::SchedOffGrid:
+      return s.scheduler.off_grid;
     case F::SchedInvalid:
       return s.scheduler.invalid;
     case F::SchedFrameOverruns:
@@ -237,6 +237,8 @@ std::uint32_t health_value(hal::HealthField f, const HealthSources& s) {
       return s.module.fdir.common_faults;
     case F::FdirEpochsSuspect:
       return s.module.fdir.epochs_suspect;
+    case F::FdirArraySteps:
+      return s.module.fdir.array_steps;
     case F::EphAccepted:
       return s.ephemeris.accepted;
     case F::EphBadPrn:

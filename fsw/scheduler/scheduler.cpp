@@ -11,14 +11,18 @@ namespace {
 // A gap of more missing epochs than this is counted as this many.
 constexpr double kMaxCountedMissing = 1.0e6;
 
+// dt's distance from the nearest whole number of periods, and that number.
+double grid_offset(double dt, double period, double* periods) {
+  *periods = std::floor(dt / period + 0.5);
+  return dt - *periods * period;
+}
+
 }  // namespace
 
 Status Scheduler::configure(const SchedulerParams& params, TickFn tick, void* tick_context) {
-  const bool finite = std::isfinite(params.period_s) && std::isfinite(params.tolerance_s) &&
-                      std::isfinite(params.gap_factor);
+  const bool finite = std::isfinite(params.period_s) && std::isfinite(params.tolerance_s);
   if (!finite || tick == nullptr || params.period_s <= 0.0 || params.tolerance_s < 0.0 ||
-      params.tolerance_s >= 0.25 * params.period_s ||
-      params.gap_factor <= 1.0 + params.tolerance_s / params.period_s) {
+      params.tolerance_s >= 0.25 * params.period_s) {
     return Status::InvalidArgument;
   }
   params_ = params;
@@ -49,7 +53,7 @@ Status Scheduler::set_stages(const StageSpec* stages, std::size_t n) {
   return Status::Ok;
 }
 
-EpochClass Scheduler::classify(double time_tag_s, std::uint32_t* missing) const {
+EpochClass Scheduler::classify(double time_tag_s, std::uint32_t* missing) {
   *missing = 0;
   if (!std::isfinite(time_tag_s)) {
     return EpochClass::Invalid;
@@ -66,19 +70,28 @@ EpochClass Scheduler::classify(double time_tag_s, std::uint32_t* missing) const 
   if (dt <= tol) {
     return EpochClass::Duplicate;
   }
-  if (dt < p - tol) {
-    return EpochClass::Early;
+  double k = 0.0;
+  const double offset = grid_offset(dt, p, &k);
+  if (std::fabs(offset) <= tol) {
+    if (k <= 1.0) {
+      return EpochClass::Nominal;
+    }
+    const double n = k - 1.0 > kMaxCountedMissing ? kMaxCountedMissing : k - 1.0;
+    *missing = static_cast<std::uint32_t>(n);
+    return EpochClass::Gap;
   }
-  if (dt <= p + tol) {
-    return EpochClass::Nominal;
+  // Off the grid: one more in a row when on the grid of the one before.
+  double k_off = 0.0;
+  const bool on_new = off_run_ > 0U && time_tag_s - off_tag_s_ > tol &&
+                      std::fabs(grid_offset(time_tag_s - off_tag_s_, p, &k_off)) <= tol;
+  off_run_ = on_new ? off_run_ + 1U : 1U;
+  off_tag_s_ = time_tag_s;
+  report_.grid_offset_s = offset;
+  report_.off_grid_run = off_run_;
+  if (params_.regrid_epochs != 0U && off_run_ >= params_.regrid_epochs) {
+    return EpochClass::Regrid;
   }
-  if (dt <= params_.gap_factor * p) {
-    return EpochClass::Late;
-  }
-  double n = std::floor(dt / p + 0.5) - 1.0;  // epochs that should have come between
-  n = n < 1.0 ? 1.0 : (n > kMaxCountedMissing ? kMaxCountedMissing : n);
-  *missing = static_cast<std::uint32_t>(n);
-  return EpochClass::Gap;
+  return EpochClass::OffGrid;
 }
 
 Status Scheduler::begin_frame(double time_tag_s) {
@@ -99,16 +112,16 @@ Status Scheduler::begin_frame(double time_tag_s) {
     case EpochClass::Backwards:
       ++counters_.backwards;
       return Status::Rejected;
-    case EpochClass::Early:
-      ++counters_.early;
+    case EpochClass::OffGrid:
+      ++counters_.off_grid;
       return Status::Rejected;
     case EpochClass::First:
       break;
     case EpochClass::Nominal:
       ++counters_.nominal;
       break;
-    case EpochClass::Late:
-      ++counters_.late;
+    case EpochClass::Regrid:
+      ++counters_.regrids;
       break;
     case EpochClass::Gap:
       ++counters_.gaps;
@@ -118,6 +131,7 @@ Status Scheduler::begin_frame(double time_tag_s) {
   }
   last_tag_s_ = time_tag_s;
   have_last_ = true;
+  off_run_ = 0;
   table_frozen_ = true;
   in_frame_ = true;
   for (std::size_t i = 0; i < n_stages_; ++i) {

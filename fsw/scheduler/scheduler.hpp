@@ -40,26 +40,34 @@ struct StageStats {
   std::uint32_t failures = 0;  // runs that ended with a Status other than Ok
 };
 
-// How an epoch's time tag relates to the previous accepted one (dt = t - t_prev).
+// How an epoch's time tag relates to the grid of the epochs before: the
+// previous accepted tag plus whole periods (dt = t - t_prev). A receiver's
+// epochs are on that grid; one off it (a time-tag jump, either way, or an
+// epoch at the wrong time) is refused, and so is every one after it that is
+// still off, until `regrid_epochs` in a row lie one period apart on a new
+// grid: the receiver's epochs have moved for good, and the grid follows.
 enum class EpochClass : std::uint8_t {
   First,      // no previous epoch: the frame runs
   Nominal,    // |dt - period| <= tolerance: runs
-  Late,       // period + tolerance < dt <= gap_factor * period: runs, counted
-  Gap,        // dt > gap_factor * period: runs, the missing epochs counted
+  Regrid,     // off the grid, but the regrid_epochs-th in a row on a new one: runs, counted
+  Gap,        // |dt - k period| <= tolerance, k >= 2: runs, the k - 1 missing epochs counted
   Duplicate,  // |dt| <= tolerance: refused
   Backwards,  // dt < -tolerance: refused
-  Early,      // tolerance < dt < period - tolerance: refused (not a frame boundary)
+  OffGrid,    // dt > tolerance, more than the tolerance off every whole period: refused
   Invalid,    // the tag is not finite: refused
 };
-inline constexpr const char* kEpochClassNames[] = {"first",     "nominal",   "late",  "gap",
-                                                   "duplicate", "backwards", "early", "invalid"};
+inline constexpr const char* kEpochClassNames[] = {"first",     "nominal",   "regrid",   "gap",
+                                                   "duplicate", "backwards", "off-grid", "invalid"};
 static_assert(hal::names_cover<EpochClass::Invalid>(kEpochClassNames),
               "kEpochClassNames: one name a value, in value order");
 
 struct SchedulerParams {
   double period_s = cap::kFramePeriodS;  // s, the major frame
-  double tolerance_s = 1.0;              // s, on the frame boundary and for duplicates
-  double gap_factor = 1.5;               // periods beyond which epochs are missing
+  double tolerance_s = 1.0;              // s, on the grid and for duplicates
+  // Epochs off the grid in a row, one period apart, that move it (0: never).
+  // 12 (an hour at 300 s): longer than a receiver's transient time-tag
+  // fault, and no longer without attitude when its epochs really moved.
+  std::uint32_t regrid_epochs = 12;
   std::uint64_t frame_budget_ticks = 0;  // a frame's stages together; 0 = none
   // The frame watchdog: from begin_frame, the time after which the owner
   // sheds the frame's remaining stages (watchdog_expired); 0 = none.
@@ -69,12 +77,12 @@ struct SchedulerParams {
 struct SchedulerCounters {
   std::uint32_t frames = 0;  // frames run
   std::uint32_t nominal = 0;
-  std::uint32_t late = 0;
+  std::uint32_t regrids = 0;  // epochs that moved the grid (run)
   std::uint32_t gaps = 0;            // gap events
   std::uint32_t missing_epochs = 0;  // epochs missing in all gaps
   std::uint32_t duplicates = 0;
   std::uint32_t backwards = 0;
-  std::uint32_t early = 0;
+  std::uint32_t off_grid = 0;  // refused: off the grid
   std::uint32_t invalid = 0;
   std::uint32_t overruns = 0;  // frames over frame_budget_ticks
   std::uint32_t stage_overruns = 0;
@@ -87,6 +95,10 @@ struct FrameReport {
   EpochClass epoch_class = EpochClass::First;
   bool ran = false;
   std::uint32_t missing_epochs = 0;  // this gap's
+  // OffGrid and Regrid: the tag's distance from the nearest whole period of
+  // the old grid (s, signed), and the epochs off it in a row, this one too.
+  double grid_offset_s = 0.0;
+  std::uint32_t off_grid_run = 0;
   std::uint64_t frame_ticks = 0;     // begin_frame to end_frame
   bool overrun = false;
   std::uint32_t stage_overruns = 0;
@@ -99,8 +111,7 @@ struct FrameReport {
 class Scheduler {
  public:
   // Status::InvalidArgument (nothing changed) unless period_s > 0,
-  // 0 <= tolerance_s < period_s / 4, gap_factor > 1 + tolerance/period, all
-  // finite, and tick is not null.
+  // 0 <= tolerance_s < period_s / 4, both finite, and tick is not null.
   [[nodiscard]] Status configure(const SchedulerParams& params, TickFn tick, void* tick_context);
 
   // The stage table, in run order. InvalidArgument for a null table, Full
@@ -108,10 +119,11 @@ class Scheduler {
   [[nodiscard]] Status set_stages(const StageSpec* stages, std::size_t n);
 
   // Starts a major frame on a measurement epoch's time tag (continuous GPS
-  // seconds): classifies it against the previous accepted tag. Status::Ok:
-  // the frame is open and its stages are to run now, then end_frame();
-  // Status::Rejected: the epoch is refused (duplicate, backwards, early,
-  // invalid) and nothing is to run; Status::NotReady if not configured.
+  // seconds): classifies it against the grid of the previous accepted tag.
+  // Status::Ok: the frame is open and its stages are to run now, then
+  // end_frame(); Status::Rejected: the epoch is refused (duplicate,
+  // backwards, off the grid, invalid) and nothing is to run;
+  // Status::NotReady if not configured.
   [[nodiscard]] Status begin_frame(double time_tag_s);
   // Times stage i of the open frame (stages run in table order; one may be
   // left out, e.g. after an unusable epoch: its last_ticks read 0).
@@ -129,7 +141,10 @@ class Scheduler {
   const FrameReport& report() const { return report_; }
 
   // Forgets the previous tag (the next epoch is First), e.g. after a restart.
-  void reset_epoch() { have_last_ = false; }
+  void reset_epoch() {
+    have_last_ = false;
+    off_run_ = 0;
+  }
   // A power-on: reset_epoch(), and every counter, stage statistic and the
   // latest report back to zero (the stage table stays).
   void power_on() {
@@ -146,7 +161,7 @@ class Scheduler {
   bool configured() const { return configured_; }
 
  private:
-  EpochClass classify(double time_tag_s, std::uint32_t* missing) const;
+  EpochClass classify(double time_tag_s, std::uint32_t* missing);
   std::uint64_t now() const { return tick_(tick_context_); }
 
   std::array<StageSpec, kMaxStages> stages_{};
@@ -157,6 +172,10 @@ class Scheduler {
   void* tick_context_ = nullptr;
   double last_tag_s_ = 0.0;
   bool have_last_ = false;
+  // The epochs off the grid in a row (0: the last epoch was on it) and the
+  // latest of them.
+  std::uint32_t off_run_ = 0;
+  double off_tag_s_ = 0.0;
   bool configured_ = false;
   bool table_frozen_ = false;
   bool in_frame_ = false;

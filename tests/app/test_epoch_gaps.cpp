@@ -89,3 +89,49 @@ TEST(EpochGaps, ASequenceGapWithNoTimeGapLosesNoEpochAndRaisesNothing) {
   UNSIGNED_LONGS_EQUAL(gaps_before, m.schedule().counters().gaps);
   UNSIGNED_LONGS_EQUAL(3, m.counters().frames);
 }
+
+// A receiver time-tag jump (issue 11, docs/faults.md "FDIR"): the epochs off
+// the grid of the ones before are refused, each with an EpochOffGrid event
+// that says how far off and how many in a row; the grid met again, the
+// frames run on with the refused epochs counted missing.
+TEST(EpochGaps, ATimeTagJumpIsRefusedEpochByEpochUntilTheGridIsMetAgain) {
+  const gpsatt::scheduler::SchedulerCounters before = gpsatt::test::flight_module().schedule().counters();
+  put_measurement(0, 0);
+  put_measurement(300, 1);
+  put_measurement(660, 2);  // 60 s ahead
+  put_measurement(960, 3);
+  put_measurement(1140, 4);  // 60 s behind
+  put_measurement(1500, 5);  // on the grid again
+  CHECK(gpsatt::test::run_to_end());
+  hal::TmEvent e;
+  LONGS_EQUAL(3, gpsatt::test::downlink_events(hal::EventId::EpochOffGrid, &e));
+  UNSIGNED_LONGS_EQUAL(2, e.n_args);
+  DOUBLES_EQUAL(-60.0, e.args[0], 1e-9);  // the last: 60 s behind the grid
+  DOUBLES_EQUAL(1.0, e.args[1], 0.0);     // not on the grid of the one before it: a run of one
+  UNSIGNED_LONGS_EQUAL(static_cast<unsigned>(hal::Severity::Warning), e.severity);
+  LONGS_EQUAL(1, epochs_missing_events(&e));
+  DOUBLES_EQUAL(3.0, e.args[0], 0.0);  // 600, 900 and 1200 never ran
+  LONGS_EQUAL(0, gpsatt::test::downlink_events(hal::EventId::EpochGridMoved, nullptr));
+  const gpsatt::app::FlightModule& m = gpsatt::test::flight_module();
+  UNSIGNED_LONGS_EQUAL(3, m.counters().frames);
+  UNSIGNED_LONGS_EQUAL(3, m.counters().epochs_refused);
+  UNSIGNED_LONGS_EQUAL(before.off_grid + 3, m.schedule().counters().off_grid);
+}
+
+// Epochs that stay on a new grid: refused until regrid_epochs (12) in a row,
+// then the grid moves (EpochGridMoved) and the frames run on it.
+TEST(EpochGaps, EpochsThatStayOnANewGridMoveItAfterTwelve) {
+  put_measurement(0, 0);
+  for (std::uint16_t i = 1; i <= 14; ++i) {
+    put_measurement(100U + 300U * i, i);  // 100 s later than the grid, for good
+  }
+  CHECK(gpsatt::test::run_to_end());
+  hal::TmEvent e;
+  LONGS_EQUAL(11, gpsatt::test::downlink_events(hal::EventId::EpochOffGrid, &e));
+  DOUBLES_EQUAL(100.0, e.args[0], 1e-9);
+  DOUBLES_EQUAL(11.0, e.args[1], 0.0);
+  LONGS_EQUAL(1, gpsatt::test::downlink_events(hal::EventId::EpochGridMoved, &e));
+  DOUBLES_EQUAL(100.0, e.args[0], 1e-9);
+  DOUBLES_EQUAL(12.0, e.args[1], 0.0);
+  UNSIGNED_LONGS_EQUAL(1 + 3, gpsatt::test::flight_module().counters().frames);  // t = 0, then 12, 13, 14
+}

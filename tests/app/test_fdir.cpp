@@ -133,6 +133,45 @@ TEST(Fdir, NoiseAtTheModelLevelPassesWhole) {
   LONGS_EQUAL(kSkyN, r.usable());
 }
 
+// A step of a tenth of a cycle on one baseline of every channel (a
+// line-bias step): under every channel's own test, but their sum is not;
+// the epoch is suspect (none of its samples trains), every channel stays
+// usable on all its baselines, and the next epoch without it trains again.
+TEST(Fdir, AStepOnOneBaselineOfEveryChannelKeepsTheEpochOutOfTheWindow) {
+  for (std::size_t k = 0; k < 3; ++k) {
+    Rig r;
+    double off[kSkyN][3] = {};
+    for (std::size_t c = 0; c < kSkyN; ++c) {
+      off[c][k] = 0.1;
+    }
+    CHECK_FALSE(r.epoch(kSkyN, nullptr).suspect);
+    const app::FdirOutcome o = r.epoch(kSkyN, off);
+    CHECK_TRUE(o.suspect);
+    LONGS_EQUAL(kSkyN, o.consistent);
+    LONGS_EQUAL(kSkyN, r.usable());
+    for (std::size_t c = 0; c < kSkyN; ++c) {
+      LONGS_EQUAL(los::kAllBaselines, r.set.channel[c].baselines);
+    }
+    LONGS_EQUAL(0, r.counters.array_failures + r.counters.leave_one_out_failures +
+                       r.counters.slips_detected + r.counters.common_faults);
+    LONGS_EQUAL(1, r.counters.array_steps);
+    LONGS_EQUAL(0, r.counters.epochs_suspect);  // that one counts exclusions
+    CHECK_FALSE(r.epoch(kSkyN, nullptr).suspect);
+    LONGS_EQUAL(1, r.counters.array_steps);
+  }
+}
+
+// A common step of one sigma is within the noise of the sum: not a step.
+TEST(Fdir, ACommonStepOfOneSigmaIsNoStep) {
+  Rig r;
+  double off[kSkyN][3] = {};
+  for (std::size_t c = 0; c < kSkyN; ++c) {
+    off[c][1] = 0.03;
+  }
+  CHECK_FALSE(r.epoch(kSkyN, off).suspect);
+  LONGS_EQUAL(0, r.counters.array_steps);
+}
+
 TEST(Fdir, AWrongIntegerIsIsolatedToItsChannel) {
   Rig r;
   double off[kSkyN][3] = {};

@@ -154,7 +154,7 @@ TEST(TelemetryCsv, WritesOneRowPerPacketWithTheContractColumns) {
   }
 }
 
-// HEALTH is version 7 with its 143 counters; anything else is refused.
+// HEALTH is version 8 with its 144 counters; anything else is refused.
 TEST(TelemetryCsv, AHealthPacketOfAnotherLayoutIsRefused) {
   Packet p;
   test::make_sample(9, 0.0, &p);
@@ -162,10 +162,10 @@ TEST(TelemetryCsv, AHealthPacketOfAnotherLayoutIsRefused) {
   std::uint8_t b[kMaxPacketBytes];
   const EncodeResult e = encode(p, b, sizeof(b));
   CHECK_TRUE(e.ok());
-  UNSIGNED_LONGS_EQUAL(594, e.size);
-  UNSIGNED_LONGS_EQUAL(7, b[16]);    // the layout version
+  UNSIGNED_LONGS_EQUAL(598, e.size);
+  UNSIGNED_LONGS_EQUAL(8, b[16]);    // the layout version
   UNSIGNED_LONGS_EQUAL(0, b[17]);    // reserved
-  UNSIGNED_LONGS_EQUAL(143, b[19]);  // the number of counters, low byte
+  UNSIGNED_LONGS_EQUAL(144, b[19]);  // the number of counters, low byte
   Packet out;
   CHECK(parse_packet(b, e.size, &out, kGroundChecks) == DecodeStatus::Accepted);
   const std::size_t bytes[] = {16, 17, 19};

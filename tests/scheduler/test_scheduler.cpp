@@ -97,21 +97,69 @@ TEST(Scheduler, CountsMissingEpochsOfAGapAndRunsTheFrame) {
   CHECK(at(3) == Status::Ok);  // epochs 1 and 2 never came
   CHECK(r().epoch_class == EpochClass::Gap);
   UNSIGNED_LONGS_EQUAL(2, r().missing_epochs);
-  CHECK(at(4.51) == Status::Ok);  // 1.51 periods: one missing
+  CHECK(at(5.003) == Status::Ok);  // two periods and 0.9 s (within the tolerance): one missing
   UNSIGNED_LONGS_EQUAL(1, r().missing_epochs);
   UNSIGNED_LONGS_EQUAL(2, s.counters().gaps);
   UNSIGNED_LONGS_EQUAL(3, s.counters().missing_epochs);
   UNSIGNED_LONGS_EQUAL(3, s.stats(0).runs);
 }
 
-TEST(Scheduler, ALateEpochRunsAndIsCounted) {
+TEST(Scheduler, EpochsOffTheGridAreRefusedUntilItIsMet) {
   CHECK(at(0) == Status::Ok);
-  CHECK(at(1.1) == Status::Ok);  // 30 s late, within 1.5 periods
-  CHECK(r().epoch_class == EpochClass::Late);
-  CHECK(at(2.59) == Status::Ok);  // 1.49 periods after: still late, not a gap
-  CHECK(r().epoch_class == EpochClass::Late);
-  UNSIGNED_LONGS_EQUAL(2, s.counters().late);
-  UNSIGNED_LONGS_EQUAL(0, s.counters().missing_epochs);
+  CHECK(at(1) == Status::Ok);
+  CHECK(at(2.2) == Status::Rejected);  // a time tag 60 s ahead
+  CHECK(r().epoch_class == EpochClass::OffGrid);
+  CHECK_FALSE(r().ran);
+  DOUBLES_EQUAL(60.0, r().grid_offset_s, 1e-6);
+  UNSIGNED_LONGS_EQUAL(1, r().off_grid_run);
+  CHECK(at(3.2) == Status::Rejected);  // still ahead: on the grid of the one before, not the old one
+  UNSIGNED_LONGS_EQUAL(2, r().off_grid_run);
+  CHECK(at(3.8) == Status::Rejected);  // 60 s behind
+  DOUBLES_EQUAL(-60.0, r().grid_offset_s, 1e-6);
+  UNSIGNED_LONGS_EQUAL(1, r().off_grid_run);  // not one period after the one before: a new run
+  CHECK(at(5) == Status::Ok);  // the old grid again: a gap of three epochs
+  CHECK(r().epoch_class == EpochClass::Gap);
+  UNSIGNED_LONGS_EQUAL(3, r().missing_epochs);
+  CHECK(at(6.0031) == Status::Ok);  // 0.93 s late: within the tolerance
+  CHECK(r().epoch_class == EpochClass::Nominal);
+  UNSIGNED_LONGS_EQUAL(3, s.counters().off_grid);
+  UNSIGNED_LONGS_EQUAL(0, s.counters().regrids);
+  UNSIGNED_LONGS_EQUAL(4, s.stats(0).runs);
+}
+
+TEST(Scheduler, EpochsThatStayOffTheGridMoveItAfterRegridEpochs) {
+  SchedulerParams p = params;
+  p.regrid_epochs = 3;
+  CHECK(s.configure(p, &fake_tick, nullptr) == Status::Ok);
+  CHECK(at(0) == Status::Ok);
+  CHECK(at(1.2) == Status::Rejected);
+  CHECK(at(1.6) == Status::Rejected);  // 0.4 periods after the one before: a new run
+  CHECK(at(2.6) == Status::Rejected);
+  UNSIGNED_LONGS_EQUAL(2, r().off_grid_run);
+  CHECK(at(3.6) == Status::Ok);  // the third in a row one period apart: the grid moves
+  CHECK(r().epoch_class == EpochClass::Regrid);
+  CHECK(r().ran);
+  DOUBLES_EQUAL(-120.0, r().grid_offset_s, 1e-6);  // 0.4 periods before the old grid's fourth epoch
+  UNSIGNED_LONGS_EQUAL(3, r().off_grid_run);
+  CHECK(at(4.6) == Status::Ok);
+  CHECK(r().epoch_class == EpochClass::Nominal);
+  CHECK(at(5) == Status::Rejected);  // the old grid is off the new one
+  UNSIGNED_LONGS_EQUAL(1, s.counters().regrids);
+  UNSIGNED_LONGS_EQUAL(4, s.counters().off_grid);
+}
+
+TEST(Scheduler, RegridEpochsZeroNeverMovesTheGrid) {
+  SchedulerParams p = params;
+  p.regrid_epochs = 0;
+  CHECK(s.configure(p, &fake_tick, nullptr) == Status::Ok);
+  CHECK(at(0) == Status::Ok);
+  for (int i = 1; i <= 30; ++i) {
+    CHECK(at(i + 0.5) == Status::Rejected);
+  }
+  UNSIGNED_LONGS_EQUAL(30, r().off_grid_run);
+  UNSIGNED_LONGS_EQUAL(30, s.counters().off_grid);
+  CHECK(at(31) == Status::Ok);
+  CHECK(r().epoch_class == EpochClass::Gap);
 }
 
 TEST(Scheduler, RefusesDuplicatedBackwardsEarlyAndInvalidEpochs) {
@@ -123,7 +171,7 @@ TEST(Scheduler, RefusesDuplicatedBackwardsEarlyAndInvalidEpochs) {
   CHECK(at(0) == Status::Rejected);
   CHECK(r().epoch_class == EpochClass::Backwards);
   CHECK(at(1.5) == Status::Rejected);
-  CHECK(r().epoch_class == EpochClass::Early);
+  CHECK(r().epoch_class == EpochClass::OffGrid);
   CHECK(s.begin_frame(std::numeric_limits<double>::quiet_NaN()) == Status::Rejected);
   CHECK(r().epoch_class == EpochClass::Invalid);
   UNSIGNED_LONGS_EQUAL(2, s.stats(0).runs);  // none of the refused ran a frame
@@ -134,7 +182,7 @@ TEST(Scheduler, RefusesDuplicatedBackwardsEarlyAndInvalidEpochs) {
   const auto& n = s.counters();
   UNSIGNED_LONGS_EQUAL(1, n.duplicates);
   UNSIGNED_LONGS_EQUAL(1, n.backwards);
-  UNSIGNED_LONGS_EQUAL(1, n.early);
+  UNSIGNED_LONGS_EQUAL(1, n.off_grid);
   UNSIGNED_LONGS_EQUAL(1, n.invalid);
 }
 
@@ -218,9 +266,6 @@ TEST(Scheduler, ConfigureRefusesBadParameters) {
   CHECK(fresh.configure(p, &fake_tick, nullptr) == Status::InvalidArgument);
   p = SchedulerParams{};
   p.tolerance_s = 100.0;
-  CHECK(fresh.configure(p, &fake_tick, nullptr) == Status::InvalidArgument);
-  p = SchedulerParams{};
-  p.gap_factor = 1.0;
   CHECK(fresh.configure(p, &fake_tick, nullptr) == Status::InvalidArgument);
   p = SchedulerParams{};
   p.period_s = std::numeric_limits<double>::infinity();

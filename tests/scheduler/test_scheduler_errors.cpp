@@ -39,35 +39,28 @@ TEST(SchedulerErrors, ConfigureRefusesEachBadParameterAndKeepsTheOldOnes) {
   bad.tolerance_s = kInf;
   CHECK(s.configure(bad, &clock_ticks, nullptr) == Status::InvalidArgument);
   bad = p;
-  bad.gap_factor = kInf;
-  CHECK(s.configure(bad, &clock_ticks, nullptr) == Status::InvalidArgument);
-  bad = p;
   bad.tolerance_s = -0.5;
   CHECK(s.configure(bad, &clock_ticks, nullptr) == Status::InvalidArgument);
   bad = p;
   bad.tolerance_s = 0.25 * p.period_s;  // must stay below a quarter period
   CHECK(s.configure(bad, &clock_ticks, nullptr) == Status::InvalidArgument);
-  bad = p;
-  bad.gap_factor = 1.0 + p.tolerance_s / p.period_s;  // a late epoch would be a gap
-  CHECK(s.configure(bad, &clock_ticks, nullptr) == Status::InvalidArgument);
   CHECK(s.configure(p, nullptr, nullptr) == Status::InvalidArgument);
   CHECK(s.configure(bad, &clock_ticks, nullptr) == Status::InvalidArgument);
-  // Still the first parameters: a tag 1.4 periods on is late, not a gap.
+  // Still the first parameters: a tag a period and 2 s on is off the grid
+  // (it would be on it with the refused tolerance).
   CHECK(s.begin_frame(kT0) == Status::Ok);
   (void)s.end_frame();
-  CHECK(s.begin_frame(kT0 + 1.4 * p.period_s) == Status::Ok);
-  CHECK(s.report().epoch_class == EpochClass::Late);
-  (void)s.end_frame();
+  CHECK(s.begin_frame(kT0 + p.period_s + 2.0) == Status::Rejected);
+  CHECK(s.report().epoch_class == EpochClass::OffGrid);
 }
 
 TEST(SchedulerErrors, AGapCountsAtLeastOneAndAtMostAMillionMissingEpochs) {
   Scheduler s;
   SchedulerParams p;
-  p.gap_factor = 1.01;  // 1.02 periods is a gap that rounds to no missing epoch
   CHECK(s.configure(p, &clock_ticks, nullptr) == Status::Ok);
   CHECK(s.begin_frame(kT0) == Status::Ok);
   (void)s.end_frame();
-  double t = kT0 + 1.02 * p.period_s;
+  double t = kT0 + 2.0 * p.period_s - 0.9 * p.tolerance_s;  // two periods, just: one missing
   CHECK(s.begin_frame(t) == Status::Ok);
   CHECK(s.report().epoch_class == EpochClass::Gap);
   UNSIGNED_LONGS_EQUAL(1, s.report().missing_epochs);
@@ -129,11 +122,11 @@ TEST(SchedulerErrors, MisuseOutsideAFrameIsAssertedAndChangesNothing) {
 TEST(SchedulerErrors, EveryEpochClassHasItsName) {
   STRCMP_EQUAL("first", epoch_class_name(EpochClass::First));
   STRCMP_EQUAL("nominal", epoch_class_name(EpochClass::Nominal));
-  STRCMP_EQUAL("late", epoch_class_name(EpochClass::Late));
+  STRCMP_EQUAL("regrid", epoch_class_name(EpochClass::Regrid));
   STRCMP_EQUAL("gap", epoch_class_name(EpochClass::Gap));
   STRCMP_EQUAL("duplicate", epoch_class_name(EpochClass::Duplicate));
   STRCMP_EQUAL("backwards", epoch_class_name(EpochClass::Backwards));
-  STRCMP_EQUAL("early", epoch_class_name(EpochClass::Early));
+  STRCMP_EQUAL("off-grid", epoch_class_name(EpochClass::OffGrid));
   STRCMP_EQUAL("invalid", epoch_class_name(EpochClass::Invalid));
   STRCMP_EQUAL("unknown", epoch_class_name(static_cast<EpochClass>(77)));  // a corrupted byte
 }

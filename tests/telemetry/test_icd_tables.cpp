@@ -62,8 +62,8 @@ TEST(IcdTables, GeneratedHealthRowsNameEachCounterWithItsUnitAndSource) {
                "packets accepted |\n") != std::string::npos);
   CHECK(t.find("| 16 | seq_measurement_gaps | gaps | decoder (hal::Decoder) |") !=
         std::string::npos);
-  CHECK(t.find("| 133 | cal_frames_training | frames |") != std::string::npos);
-  CHECK(t.find("| 138 | nv_epochs_restored | epochs |") != std::string::npos);
-  CHECK(t.find("| 142 | table_dumps | count |") != std::string::npos);
-  CHECK(t.find("| 143 |") == std::string::npos);
+  CHECK(t.find("| 134 | cal_frames_training | frames |") != std::string::npos);
+  CHECK(t.find("| 139 | nv_epochs_restored | epochs |") != std::string::npos);
+  CHECK(t.find("| 143 | table_dumps | count |") != std::string::npos);
+  CHECK(t.find("| 144 |") == std::string::npos);
 }
