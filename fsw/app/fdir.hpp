@@ -102,9 +102,9 @@ struct FdirContext {
 // Screens the Usable channels of the epoch (states Usable -> Excluded; a
 // channel whose held-out baselines leave two may stay Usable on those),
 // updates the history and counts; raises ChannelInconsistent,
-// CycleSlipDetected, BaselinesRestored and ArrayStepDetected. With fewer than three Usable
-// channels no leave-one-out test runs (the rigid-array test and the
-// held-out baselines still apply).
+// CycleSlipDetected, BaselinesRestored and ArrayStepDetected. With fewer
+// than three Usable channels no leave-one-out test runs (the rigid-array
+// test and the held-out baselines still apply).
 void screen_channels(const FdirContext& fdir, const hal::GpsTime& t, ChannelSet* channels,
                      FdirOutcome* out);
 
