@@ -5,7 +5,6 @@
 
 #include "fsw/core/constants.hpp"
 
-#include <cmath>
 
 namespace gpsatt::app {
 
@@ -180,75 +179,28 @@ void common_baseline(const Screen& s, ChannelMask three) {
   }
 }
 
-// The step test of baseline k over the channels of `in` with all three
-// baselines measured and none held out for a slip: the attitude from their
-// LOS without k, and the sum of their residuals on k against it, whose
-// variance is the single differences' n sigma^2 and the fit's attitude
-// error seen on all of them at once, sigma_u^2 g^T F^-1 g (g the sum of the
-// channels' rows (A s x b_k) / lambda, sigma_u^2 the angular variance of a
-// LOS from the other two baselines). A step on k is in the sum whole: no
-// attitude takes it up, as it can a common step left in every LOS. The
-// statistic over its threshold, chi-square with one degree of freedom;
-// -1 when fewer than kMinCrossCheck channels take part.
-double step_ratio(const Screen& s, ChannelMask in, std::size_t k) {
+// A step on one baseline of every channel, under each one's own test (a
+// line-bias step): fdir_model::step_statistic of each baseline not held
+// out, over the channels of `in` with all three baselines and no slip. Over
+// its threshold the epoch is suspect (true; the event names the most likely
+// baseline); none is held out: which one stepped is barely observable
+// (docs/faults.md "FDIR" 3c).
+bool common_step(const Screen& s, ChannelMask in) {
   const ChannelSet& set = *s.channels;
-  if (!s.g.pair_valid[k]) {
-    return -1.0;
-  }
-  const auto keep = static_cast<los::BaselineMask>(los::kAllBaselines & ~(1U << k));
-  BodyLos body{};
   ChannelMask part = 0;
   for (std::size_t c = 0; c < set.n; ++c) {
     const ChannelData& ch = set.channel[c];
-    los::LosEstimate est;
     if ((in & bit(c)) != 0U && ch.prn != 0U && ch.prn <= cap::kMaxPrn &&
-        (ch.tracked & ~s.h->suspect[ch.prn] & los::kAllBaselines) == los::kAllBaselines &&
-        los::estimate_los_from(s.g, ch.sd_cycles, keep, &est) == Status::Ok) {
-      body[c] = est.u;
+        (ch.tracked & ~s.h->suspect[ch.prn] & los::kAllBaselines) == los::kAllBaselines) {
       part = static_cast<ChannelMask>(part | bit(c));
     }
   }
-  Fit fit;
-  if (bits(part) < kMinCrossCheck || !solve_from(set, part, cap::kMaxChannels, &fit, &body)) {
-    return -1.0;
-  }
-  const double lambda = constants::kL1Wavelength;
-  const auto kk = static_cast<Eigen::Index>(k);
-  const Vec3 b(s.g.design(kk, 0), s.g.design(kk, 1), 0.0);
-  double sum = 0.0;
-  Vec3 g = Vec3::Zero();
-  for (std::size_t c = 0; c < set.n; ++c) {
-    if ((part & bit(c)) != 0U) {
-      const ChannelData& ch = set.channel[c];
-      const Vec3 u = fit.a * ch.ref;
-      sum += ch.sd_cycles[k] - s.g.line_bias_cycles[k] - b.dot(u) / lambda;
-      g += u.cross(b) / lambda;
-    }
-  }
-  const Mat2& pair = s.g.pair_inverse[k];
-  const double s2 = s.th.sigma_cycles * s.th.sigma_cycles;
-  const double su2 = lambda * lambda * s2 * 0.5 * (pair * pair.transpose()).trace();
-  const double var = static_cast<double>(bits(part)) * s2 + su2 * g.dot(fit.f_inv * g);
-  return sum * sum / var / s.th.chi2[1];
-}
-
-// A step common to every channel on one baseline, too small for any
-// channel's own test (a line-bias step of a tenth of a cycle): step_ratio
-// of each baseline not held out. Over its threshold, the epoch's LOS are
-// suspect and none of its samples enters the window; no baseline is held
-// out, since which one stepped is barely observable without the attitude:
-// the rigid array's one redundancy sees a step on any baseline alike, and a
-// step left in every LOS is mostly taken up by the attitude (docs/faults.md
-// "FDIR"). True when the epoch is suspect; the most likely baseline and
-// its statistic go to the event.
-bool common_step(const Screen& s, ChannelMask in) {
   std::size_t worst = cap::kBaselines;
   double worst_ratio = 1.0;
   for (std::size_t k = 0; k < cap::kBaselines; ++k) {
-    if ((s.h->common & (1U << k)) != 0U) {
-      continue;  // held out already: not in any LOS
-    }
-    const double ratio = step_ratio(s, in, k);
+    const double ratio = (s.h->common & (1U << k)) != 0U
+                             ? -1.0  // held out already: in no LOS
+                             : fdir_model::step_statistic(s.g, s.th, set, part, k);
     if (ratio > worst_ratio) {
       worst_ratio = ratio;
       worst = k;

@@ -65,4 +65,44 @@ void predict(const los::LosGeometry& g, const FdirThresholds& th, const ChannelD
   out->c = s2 * Mat3::Identity() + su2 * gm * fit.f_inv * gm.transpose();
 }
 
+double step_statistic(const los::LosGeometry& g, const FdirThresholds& th, const ChannelSet& set,
+                      ChannelMask part, std::size_t k) {
+  if (k >= cap::kBaselines || !g.pair_valid[k]) {
+    return -1.0;
+  }
+  const auto keep = static_cast<los::BaselineMask>(los::kAllBaselines & ~(1U << k));
+  BodyLos body{};
+  ChannelMask in = 0;
+  for (std::size_t c = 0; c < set.n; ++c) {
+    los::LosEstimate est;
+    if ((part & bit(c)) != 0U &&
+        los::estimate_los_from(g, set.channel[c].sd_cycles, keep, &est) == Status::Ok) {
+      body[c] = est.u;
+      in = static_cast<ChannelMask>(in | bit(c));
+    }
+  }
+  Fit fit;
+  if (bits(in) < kMinCrossCheck || !solve_from(set, in, cap::kMaxChannels, &fit, &body)) {
+    return -1.0;
+  }
+  const double lambda = constants::kL1Wavelength;
+  const auto kk = static_cast<Eigen::Index>(k);
+  const Vec3 b(g.design(kk, 0), g.design(kk, 1), 0.0);
+  double sum = 0.0;
+  Vec3 gsum = Vec3::Zero();
+  for (std::size_t c = 0; c < set.n; ++c) {
+    if ((in & bit(c)) != 0U) {
+      const ChannelData& ch = set.channel[c];
+      const Vec3 u = fit.a * ch.ref;
+      sum += ch.sd_cycles[k] - g.line_bias_cycles[k] - b.dot(u) / lambda;
+      gsum += u.cross(b) / lambda;
+    }
+  }
+  const Mat2& pair = g.pair_inverse[k];
+  const double s2 = th.sigma_cycles * th.sigma_cycles;
+  const double su2 = lambda * lambda * s2 * 0.5 * (pair * pair.transpose()).trace();
+  const double var = static_cast<double>(bits(in)) * s2 + su2 * gsum.dot(fit.f_inv * gsum);
+  return sum * sum / var / th.chi2[1];
+}
+
 }  // namespace gpsatt::app::fdir_model

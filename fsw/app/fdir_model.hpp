@@ -69,4 +69,18 @@ struct Prediction {
 void predict(const los::LosGeometry& g, const FdirThresholds& th, const ChannelData& ch,
              const Fit& fit, Prediction* out);
 
+// The common step test of baseline k over the channels of `part` (all
+// three baselines measured): the attitude from their LOS without k, and
+// the sum of their residuals on k against it, whose variance is the single
+// differences' n sigma^2 and the fit's attitude error seen on all of them
+// at once, sigma_u^2 g^T F^-1 g (g the sum of the channels' rows
+// (A s x b_k) / lambda, sigma_u^2 the angular variance of a LOS from the
+// other two baselines). A step on k is in the sum whole: no attitude takes
+// it up, as it can a common step left in every LOS. Returns the statistic
+// over its threshold (chi-square, one degree of freedom); -1 when fewer
+// than kMinCrossCheck channels give a LOS without k or their attitude is
+// degenerate.
+double step_statistic(const los::LosGeometry& g, const FdirThresholds& th, const ChannelSet& set,
+                      ChannelMask part, std::size_t k);
+
 }  // namespace gpsatt::app::fdir_model
