@@ -5,7 +5,6 @@
 
 #include "fsw/core/constants.hpp"
 
-
 namespace gpsatt::app {
 
 namespace {
