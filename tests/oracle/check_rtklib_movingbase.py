@@ -13,9 +13,9 @@ the base) is compared with the truth: the scenario's antenna-frame baseline
 turned into the body (misalignment), by the true attitude into the inertial
 frame and by the Earth's rotation into ECEF, then ENU at antenna 0.
 
-Also RTKLIB's own test data with gpsatt-rinex: its RINEX 2 file refused with
-the reader's one line, its u-blox log (converted to RINEX 3.04 by RTKLIB's
-convbin) read: the reader takes a real receiver's files.
+Also RTKLIB's own test data with gpsatt-rinex: its RINEX 2.10 files and its
+u-blox log (converted to RINEX 3.04 by RTKLIB's convbin) read: the reader
+takes real receivers' files.
 
 Test only: RTKLIB is never part of a flight target. Exit 0 when every check
 holds, 1 otherwise; the figures on standard output (and --report JSON).
@@ -25,6 +25,7 @@ import csv
 import json
 import math
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -326,33 +327,40 @@ format = 2
 
 
 def rtklib_data(args, report):
-    """RTKLIB's own test data: its RINEX files are RINEX 2 (refused with the
-    reader's one line); its u-blox log converted by RTKLIB's convbin to
-    RINEX 3.04 (observation and navigation) is read by gpsatt-rinex."""
+    """RTKLIB's own test data read by gpsatt-rinex: its RINEX 2.10 station
+    files (observation and navigation) as they are, and its u-blox log
+    converted by RTKLIB's convbin to RINEX 3.04. One antenna's file is given
+    for all four (single-antenna receivers)."""
     src = os.path.join(args.rtklib_src, "test", "data")
-    obs2 = os.path.join(src, "rinex", "07590920.05o")
-    nav2 = os.path.join(src, "rinex", "07590920.05n")
     out = os.path.join(args.work, "rtklib-data")
     shutil.rmtree(out, ignore_errors=True)
     os.makedirs(out)
-    p = subprocess.run([args.reader, "--obs", obs2, obs2, obs2, obs2, "--nav", nav2, "--out",
-                        os.path.join(out, "x.bin")], capture_output=True, text=True)
-    refused = p.returncode == 2 and p.stderr.strip().endswith(
-        "07590920.05o:1: RINEX version 2.10: only RINEX 3 is read")
-    report["rinex2_refused"] = p.stderr.strip()
     subprocess.run([args.convbin, "-r", "ubx", "-v", "3.04", "-d", out, "-o", "ubx.obs", "-n",
                     "ubx.nav", "-tr", "2008/05/26", "00:00:00",
                     os.path.join(src, "rcvraw", "ubx_20080526.ubx")], check=True,
                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    obs3, nav3 = os.path.join(out, "ubx.obs"), os.path.join(out, "ubx.nav")
-    with open(obs3) as f:
-        epochs = sum(1 for line in f if line.startswith(">"))
-    # One antenna's file for all four (the log is a single-antenna receiver's).
-    p = subprocess.run([args.reader, "--obs", obs3, obs3, obs3, obs3, "--nav", nav3, "--out",
-                        os.path.join(out, "ubx.bin")], capture_output=True, text=True)
-    report["rtklib_ubx_epochs"] = epochs
-    report["rtklib_ubx_read"] = p.stderr.strip()
-    ok = refused and p.returncode == 0 and f": {epochs} epochs" in p.stderr
+    ok = True
+    report["rtklib_data"] = {}
+    for name, obs, nav in (
+            ("0759 (RINEX 2.10)", os.path.join(src, "rinex", "07590920.05o"),
+             os.path.join(src, "rinex", "07590920.05n")),
+            ("3040 (RINEX 2.10)", os.path.join(src, "rinex", "30400920.05o"),
+             os.path.join(src, "rinex", "30400920.05n")),
+            ("ubx (convbin RINEX 3.04)", os.path.join(out, "ubx.obs"), os.path.join(out, "ubx.nav"))):
+        with open(obs) as f:
+            text = f.read().split("END OF HEADER", 1)[1].splitlines()[1:]
+        # Epoch records: RINEX 3's '>' lines; RINEX 2's lines with a date in columns 2-26.
+        epochs = sum(1 for line in text if line.startswith(">") or (
+            len(line) > 32 and line[0] == " " and line[3] == " " and line[28] in "01"
+            and line[26:28] == "  " and line[1:3].strip().isdigit()))
+        p = subprocess.run([args.reader, "--obs", obs, obs, obs, obs, "--nav", nav, "--out",
+                            os.path.join(out, name.split()[0] + ".bin")], capture_output=True,
+                           text=True)
+        report["rtklib_data"][name] = {"epochs_in_file": epochs, "reader": p.stderr.strip()}
+        m = re.search(r": (\d+) epochs \((\d+) with a navigation fix\)", p.stderr)
+        # Every epoch read, a fix at nine in ten at least (four satellites with C1).
+        ok = ok and p.returncode == 0 and m is not None and int(m.group(1)) == epochs and \
+            int(m.group(2)) >= 0.9 * epochs
     return ok
 
 

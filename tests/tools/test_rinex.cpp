@@ -255,8 +255,8 @@ TEST(Rinex, ABadFileIsOneLineWithFileLineAndWhat) {
   std::vector<Case> cases;
   {
     auto v = o;
-    v[0].replace(0, 9, "     2.11");
-    cases.push_back({v, {}, bad + ":1: RINEX version 2.11: only RINEX 3 is read"});
+    v[0].replace(0, 9, "     4.01");
+    cases.push_back({v, {}, bad + ":1: RINEX version 4.01: RINEX 2 and 3 are read"});
   }
   {
     auto v = o;

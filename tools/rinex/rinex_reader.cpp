@@ -38,12 +38,19 @@ class Lines {
       s->pop_back();
     }
     ++line_;
+    at_ = line_;
     return true;
   }
   int line() const { return line_; }
-  [[noreturn]] void fail(const std::string& what) const { throw RinexError(path_, line_, what); }
-  // A number in columns [from, from + n); `what` names it in the error.
-  double number(const std::string& s, std::size_t from, std::size_t n, const char* what) const {
+  [[noreturn]] void fail(const std::string& what) const { throw RinexError(path_, at_, what); }
+  [[noreturn]] void failAt(int line, const std::string& what) const {
+    throw RinexError(path_, line, what);
+  }
+  // A number in columns [from, from + n) of line `line` (-1: the last read);
+  // `what` names it in the error.
+  double number(const std::string& s, std::size_t from, std::size_t n, const char* what,
+                int line = -1) const {
+    at_ = line < 0 ? line_ : line;
     std::string f = field(s, from, n);
     for (char& c : f) {
       if (c == 'D' || c == 'd') {
@@ -64,8 +71,9 @@ class Lines {
     }
     return v;
   }
-  int integer(const std::string& s, std::size_t from, std::size_t n, const char* what) const {
-    const double v = number(s, from, n, what);
+  int integer(const std::string& s, std::size_t from, std::size_t n, const char* what,
+              int line = -1) const {
+    const double v = number(s, from, n, what, line);
     if (v != std::floor(v) || std::fabs(v) > 1e9) {
       fail(std::string("not an integer for ") + what);
     }
@@ -92,12 +100,18 @@ class Lines {
   std::string path_;
   std::ifstream in_;
   int line_ = 0;
+  mutable int at_ = 0;  // the line an error names
 };
+
+// RINEX 2's two-digit year (RINEX 2.11 section 6.5: 80..99 are 19xx).
+int fullYear(int yy) {
+  return yy < 80 ? 2000 + yy : 1900 + yy;
+}
 
 // The header up to END OF HEADER; checks the version and the file type.
 // Calls on(label, line) for each record.
 template <typename F>
-void readHeader(Lines& in, char type, F on) {
+double readHeader(Lines& in, char type, F on) {
   std::string s;
   if (!in.next(&s)) {
     in.fail("empty file");
@@ -106,9 +120,9 @@ void readHeader(Lines& in, char type, F on) {
     in.fail("the first line is not RINEX VERSION / TYPE");
   }
   const double version = in.number(s, 1, 9, "the RINEX version");
-  if (version < 3.0 || version >= 4.0) {
+  if (version < 2.0 || version >= 4.0) {
     in.fail("RINEX version " + field(s, 1, 9).substr(field(s, 1, 9).find_first_not_of(' ')) +
-            ": only RINEX 3 is read");
+            ": RINEX 2 and 3 are read");
   }
   const char t = field(s, 21, 1).empty() ? ' ' : s[20];
   if (t != type) {
@@ -116,7 +130,8 @@ void readHeader(Lines& in, char type, F on) {
             (type == 'O' ? "' (observation data)" : "' (navigation data)"));
   }
   const char sys = field(s, 41, 1).empty() ? ' ' : s[40];
-  if (sys != 'G' && sys != 'M') {
+  // RINEX 2: a blank system is GPS; a RINEX 2 navigation file is GPS's.
+  if (sys != 'G' && sys != 'M' && !(version < 3.0 && (sys == ' ' || type == 'N'))) {
     in.fail(std::string("satellite system '") + sys + "': GPS ('G') or mixed ('M') expected");
   }
   for (;;) {
@@ -125,7 +140,7 @@ void readHeader(Lines& in, char type, F on) {
     }
     const std::string label = field(s, 61, 20);
     if (label.rfind("END OF HEADER", 0) == 0) {
-      return;
+      return version;
     }
     on(label, s);
   }
@@ -137,7 +152,17 @@ std::vector<ObsEpoch> readObservations(const std::string& path) {
   Lines in(path);
   std::vector<std::string> types;
   int expected = -1;
-  readHeader(in, 'O', [&](const std::string& label, const std::string& s) {
+  const double version = readHeader(in, 'O', [&](const std::string& label, const std::string& s) {
+    if (label.rfind("# / TYPES OF OBSERV", 0) == 0) {  // RINEX 2: 9 types a line
+      if (!blank(field(s, 1, 6))) {
+        expected = in.integer(s, 1, 6, "the number of observation types");
+        types.clear();
+      }
+      for (std::size_t i = 0; i < 9 && static_cast<int>(types.size()) < expected; ++i) {
+        types.push_back(field(s, 11 + 6 * i, 2));
+      }
+      return;
+    }
     if (label.rfind("SYS / # / OBS TYPES", 0) != 0) {
       return;
     }
@@ -156,36 +181,53 @@ std::vector<ObsEpoch> readObservations(const std::string& path) {
       types.push_back(t);
     }
   });
-  int l1c = -1, c1c = -1, s1c = -1;
+  const bool v2 = version < 3.0;
+  // RINEX 3's L1C, C1C, S1C; RINEX 2's L1, C1, S1.
+  const char* const names[3] = {v2 ? "L1" : "L1C", v2 ? "C1" : "C1C", v2 ? "S1" : "S1C"};
+  int idx[3] = {-1, -1, -1};
   for (std::size_t i = 0; i < types.size(); ++i) {
-    const int k = static_cast<int>(i);
-    if (types[i] == "L1C") {
-      l1c = k;
-    } else if (types[i] == "C1C") {
-      c1c = k;
-    } else if (types[i] == "S1C") {
-      s1c = k;
+    for (int k = 0; k < 3; ++k) {
+      if (types[i] == names[k]) {
+        idx[k] = static_cast<int>(i);
+      }
     }
   }
-  if (l1c < 0) {
-    throw RinexError(path, in.line(), "no GPS L1C observation in SYS / # / OBS TYPES");
+  if (idx[0] < 0) {
+    throw RinexError(path, in.line(),
+                     v2 ? "no L1 observation in # / TYPES OF OBSERV"
+                        : "no GPS L1C observation in SYS / # / OBS TYPES");
   }
+  const int lines_per_sat = v2 ? (static_cast<int>(types.size()) + 4) / 5 : 1;
   std::vector<ObsEpoch> epochs;
   std::string s;
   while (in.next(&s)) {
     if (blank(s)) {
       continue;
     }
-    if (s[0] != '>') {
+    if (!v2 && s[0] != '>') {
       in.fail("an epoch record ('>') expected, got '" + s.substr(0, 20) + "'");
     }
-    const int flag = in.integer(s, 32, 1, "the epoch flag");
-    const int n = in.integer(s, 33, 3, "the number of satellites");
+    // RINEX 3: '>' yyyy mm dd hh mm ss  f nnn; RINEX 2: yy mm dd hh mm ss  f nnn and the
+    // satellites from column 33, 12 a line.
+    const int epoch_line = in.line();
+    const int flag = in.integer(s, v2 ? 29 : 32, 1, "the epoch flag");
+    const int n = in.integer(s, v2 ? 30 : 33, 3, "the number of satellites");
     if (n < 0) {
       in.fail("a negative number of satellites");
     }
-    if (flag >= 2 && flag <= 6) {  // events and cycle-slip records: their lines are skipped
+    std::vector<std::string> sat_ids;
+    if (v2 && flag <= 1) {
+      std::string list = s;
       for (int i = 0; i < n; ++i) {
+        if (i > 0 && i % 12 == 0 && !in.next(&list)) {
+          in.fail("the file ends inside the epoch's satellite list");
+        }
+        sat_ids.push_back(field(list, 33 + 3 * static_cast<std::size_t>(i % 12), 3));
+      }
+    }
+    if (flag >= 2 && flag <= 6) {  // events and cycle-slip records: their lines are skipped
+      const int skip = flag == 6 && v2 ? n * lines_per_sat + (n - 1) / 12 : n;
+      for (int i = 0; i < skip; ++i) {
         if (!in.next(&s)) {
           in.fail("the file ends inside an event record");
         }
@@ -196,10 +238,16 @@ std::vector<ObsEpoch> readObservations(const std::string& path) {
       in.fail("epoch flag " + std::to_string(flag) + " (0..6 expected)");
     }
     ObsEpoch ep;
-    ep.line = in.line();
-    ep.time = in.time(in.integer(s, 3, 4, "the year"), in.integer(s, 8, 2, "the month"),
-                      in.integer(s, 11, 2, "the day"), in.integer(s, 14, 2, "the hour"),
-                      in.integer(s, 17, 2, "the minute"), in.number(s, 19, 11, "the seconds"));
+    ep.line = epoch_line;
+    if (v2) {
+      ep.time = in.time(fullYear(in.integer(s, 2, 2, "the year")), in.integer(s, 5, 2, "the month"),
+                        in.integer(s, 8, 2, "the day"), in.integer(s, 11, 2, "the hour"),
+                        in.integer(s, 14, 2, "the minute"), in.number(s, 16, 11, "the seconds"));
+    } else {
+      ep.time = in.time(in.integer(s, 3, 4, "the year"), in.integer(s, 8, 2, "the month"),
+                        in.integer(s, 11, 2, "the day"), in.integer(s, 14, 2, "the hour"),
+                        in.integer(s, 17, 2, "the minute"), in.number(s, 19, 11, "the seconds"));
+    }
     if (!epochs.empty()) {
       const hal::GpsTime& p = epochs.back().time;
       if (ep.time.week < p.week || (ep.time.week == p.week && ep.time.tow_ns <= p.tow_ns)) {
@@ -207,39 +255,62 @@ std::vector<ObsEpoch> readObservations(const std::string& path) {
       }
     }
     for (int i = 0; i < n; ++i) {
-      if (!in.next(&s)) {
-        in.fail("the file ends inside the epoch (" + std::to_string(n) + " satellites announced)");
+      // One satellite's record: RINEX 3 one line (its id in columns 1-3, the
+      // fields from column 4); RINEX 2 lines_per_sat lines of 5 fields.
+      std::vector<std::string> rec;
+      for (int l = 0; l < lines_per_sat; ++l) {
+        if (!in.next(&s)) {
+          in.fail("the file ends inside the epoch (" + std::to_string(n) +
+                  " satellites announced)");
+        }
+        if ((!v2 && (s.size() < 3 || s[0] == '>'))) {
+          in.fail("a satellite record expected (" + std::to_string(n) + " announced)");
+        }
+        rec.push_back(s);
       }
-      if (s.size() < 3 || s[0] == '>') {
-        in.fail("a satellite record expected (" + std::to_string(n) + " announced)");
-      }
-      if (s[0] != 'G') {
+      const int first = in.line() - lines_per_sat + 1;
+      const std::string id = v2 ? sat_ids[static_cast<std::size_t>(i)] : rec[0].substr(0, 3);
+      if (id[0] != 'G' && !(v2 && id[0] == ' ')) {
         continue;  // another system
       }
       ObsRecord r;
-      r.line = in.line();
-      r.prn = in.integer(s, 2, 2, "the PRN");
+      r.line = first;
+      r.prn = in.integer(id, 2, 2, "the PRN", v2 ? ep.line : first);
       if (r.prn < 1 || r.prn > 32) {
-        in.fail("PRN G" + field(s, 2, 2) + " outside 1..32");
+        in.fail("PRN G" + field(id, 2, 2) + " outside 1..32");
       }
       for (const ObsRecord& o : ep.sats) {
         if (o.prn == r.prn) {
-          in.fail("G" + field(s, 2, 2) + " twice in one epoch");
+          in.fail("G" + field(id, 2, 2) + " twice in one epoch");
         }
       }
-      auto value = [&](int idx, const char* what) {
-        if (idx < 0 || blank(field(s, 4 + 16 * static_cast<std::size_t>(idx), 14))) {
+      // Field k: its line and first column.
+      auto where = [&](int k, int* line, std::size_t* col) {
+        const int l = v2 ? k / 5 : 0;
+        *line = first + l;
+        *col = v2 ? 1 + 16 * static_cast<std::size_t>(k % 5) : 4 + 16 * static_cast<std::size_t>(k);
+        return rec[static_cast<std::size_t>(l)];
+      };
+      auto value = [&](int k, const char* what) {
+        int line = 0;
+        std::size_t col = 0;
+        if (k < 0) {
           return 0.0;
         }
-        return in.number(s, 4 + 16 * static_cast<std::size_t>(idx), 14, what);
+        const std::string t = where(k, &line, &col);
+        return blank(field(t, col, 14)) ? 0.0 : in.number(t, col, 14, what, line);
       };
-      r.phase_cycles = value(l1c, "L1C");
-      r.pseudorange_m = value(c1c, "C1C");
-      r.snr_dbhz = value(s1c, "S1C");
-      const std::string lli = field(s, 4 + 16 * static_cast<std::size_t>(l1c) + 14, 1);
+      r.phase_cycles = value(idx[0], names[0]);
+      r.pseudorange_m = value(idx[1], names[1]);
+      r.snr_dbhz = value(idx[2], names[2]);
+      int line = 0;
+      std::size_t col = 0;
+      const std::string phase_line = where(idx[0], &line, &col);
+      const std::string lli = field(phase_line, col + 14, 1);
       if (!blank(lli)) {
         if (lli[0] < '0' || lli[0] > '7') {
-          in.fail("L1C's loss-of-lock indicator '" + lli + "' is not 0..7");
+          in.failAt(line,
+                    std::string(names[0]) + "'s loss-of-lock indicator '" + lli + "' is not 0..7");
         }
         r.lli = (lli[0] - '0') & 3;
       }
@@ -252,7 +323,15 @@ std::vector<ObsEpoch> readObservations(const std::string& path) {
 
 std::vector<NavRecord> readNavigation(const std::string& path) {
   Lines in(path);
-  readHeader(in, 'N', [](const std::string&, const std::string&) {});
+  const bool v2 = readHeader(in, 'N', [](const std::string&, const std::string&) {}) < 3.0;
+  // RINEX 2 (GPS only): the PRN in columns 1-2, the date from column 4, the
+  // numbers from column 23, the orbit lines' from column 4; RINEX 3: the
+  // system letter and PRN in 1-3, the numbers from 24 and 5.
+  const std::size_t num0 = v2 ? 23 : 24;
+  const std::size_t orbit0 = v2 ? 4 : 5;
+  auto orbitLine = [&](const std::string& t) {
+    return v2 ? t.size() >= 4 && blank(field(t, 1, 3)) : !t.empty() && t[0] == ' ';
+  };
   std::vector<NavRecord> out;
   std::string s;
   bool have = in.next(&s);
@@ -261,31 +340,40 @@ std::vector<NavRecord> readNavigation(const std::string& path) {
       have = in.next(&s);
       continue;
     }
-    if (s[0] == ' ') {
-      in.fail("a satellite record (system letter and PRN in columns 1-3) expected");
+    if (orbitLine(s) || (!v2 && s[0] == ' ')) {
+      in.fail(v2 ? "a satellite record (PRN in columns 1-2) expected"
+                 : "a satellite record (system letter and PRN in columns 1-3) expected");
     }
-    if (s[0] != 'G') {  // another system's record: skip its continuation lines
-      while ((have = in.next(&s)) && !s.empty() && s[0] == ' ') {
+    if (!v2 && s[0] != 'G') {  // another system's record: skip its continuation lines
+      while ((have = in.next(&s)) && orbitLine(s)) {
       }
       continue;
     }
     NavRecord r;
     r.line = in.line();
     hal::Ephemeris& e = r.eph;
-    const int prn = in.integer(s, 2, 2, "the PRN");
+    const int prn = in.integer(s, v2 ? 1 : 2, 2, "the PRN");
     if (prn < 1 || prn > 32) {
-      in.fail("PRN G" + field(s, 2, 2) + " outside 1..32");
+      in.fail("PRN G" + field(s, v2 ? 1 : 2, 2) + " outside 1..32");
     }
     e.prn = static_cast<std::uint8_t>(prn);
-    (void)in.time(in.integer(s, 5, 4, "the year of toc"), in.integer(s, 10, 2, "the month of toc"),
-                  in.integer(s, 13, 2, "the day of toc"), in.integer(s, 16, 2, "the hour of toc"),
-                  in.integer(s, 19, 2, "the minute of toc"),
-                  in.number(s, 22, 2, "the second of toc"));
-    // The clock terms are checked as numbers and dropped: the HAL's
-    // EPHEMERIS has none (the simulator's clocks are perfect).
-    (void)in.number(s, 24, 19, "af0");
-    (void)in.number(s, 43, 19, "af1");
-    (void)in.number(s, 62, 19, "af2");
+    hal::GpsTime toc;
+    if (v2) {
+      toc = in.time(
+          fullYear(in.integer(s, 4, 2, "the year of toc")), in.integer(s, 7, 2, "the month of toc"),
+          in.integer(s, 10, 2, "the day of toc"), in.integer(s, 13, 2, "the hour of toc"),
+          in.integer(s, 16, 2, "the minute of toc"), in.number(s, 18, 5, "the second of toc"));
+    } else {
+      toc = in.time(
+          in.integer(s, 5, 4, "the year of toc"), in.integer(s, 10, 2, "the month of toc"),
+          in.integer(s, 13, 2, "the day of toc"), in.integer(s, 16, 2, "the hour of toc"),
+          in.integer(s, 19, 2, "the minute of toc"), in.number(s, 22, 2, "the second of toc"));
+    }
+    // The clock terms: kept for the reader's own fix; the HAL's EPHEMERIS
+    // has none (the simulator's clocks are perfect).
+    r.toc_s = toc.week * 604800.0 + static_cast<double>(toc.tow_ns) * 1e-9;
+    r.af = {in.number(s, num0, 19, "af0"), in.number(s, num0 + 19, 19, "af1"),
+            in.number(s, num0 + 38, 19, "af2")};
     double o[7][4] = {};
     static const char* const kNames[7][4] = {
         {"IODE", "Crs", "Delta n", "M0"},
@@ -296,16 +384,16 @@ std::vector<NavRecord> readNavigation(const std::string& path) {
         {"SV accuracy", "SV health", "TGD", "IODC"},
         {"transmission time", "fit interval", "spare", "spare"}};
     for (int k = 0; k < 7; ++k) {
-      if (!in.next(&s) || s.empty() || s[0] != ' ') {
+      if (!in.next(&s) || !orbitLine(s)) {
         in.fail(std::string("broadcast orbit line ") + std::to_string(k + 1) + " of G" +
                 (prn < 10 ? "0" : "") + std::to_string(prn) + " missing");
       }
       for (int j = 0; j < 4; ++j) {
         const bool optional = k == 6 && j > 0;  // fit interval and spares may be left out
-        if (optional && blank(field(s, 5 + 19 * static_cast<std::size_t>(j), 19))) {
+        if (optional && blank(field(s, orbit0 + 19 * static_cast<std::size_t>(j), 19))) {
           continue;
         }
-        o[k][j] = in.number(s, 5 + 19 * static_cast<std::size_t>(j), 19, kNames[k][j]);
+        o[k][j] = in.number(s, orbit0 + 19 * static_cast<std::size_t>(j), 19, kNames[k][j]);
       }
     }
     auto small = [&](double v, double max, const char* what) {
@@ -335,6 +423,7 @@ std::vector<NavRecord> readNavigation(const std::string& path) {
     e.idot = o[4][0];
     e.toe_week = static_cast<std::uint16_t>(small(o[4][2], 65535, "GPS week"));
     e.health = static_cast<std::uint8_t>(small(o[5][1], 63, "SV health"));
+    r.tgd_s = o[5][2];
     // The transmission time refers to the toe's week and may leave [0, 604800).
     double ttm = o[6][0];
     int week = e.toe_week;

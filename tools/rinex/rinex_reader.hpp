@@ -1,4 +1,4 @@
-// RINEX 3 files -> the receiver's HAL packet stream (docs/rinex.md):
+// RINEX 3 (and 2) files -> the receiver's HAL packet stream (docs/rinex.md):
 // per-antenna observation files (GPS L1 C/A: L1C, C1C, S1C) and a GPS
 // navigation file become the TELECOMMAND, EPHEMERIS, NAVIGATION and
 // MEASUREMENT (format 2) packets the simulator's packet writer sends,
@@ -15,7 +15,7 @@
 
 namespace gpsatt::rinex {
 
-// A file that cannot be read as RINEX 3: what() is one line
+// A file that cannot be read as RINEX 2 or 3: what() is one line
 // "FILE:LINE: what is wrong" (LINE 0: the file as a whole).
 class RinexError : public std::runtime_error {
  public:
@@ -41,6 +41,11 @@ struct ObsEpoch {
 struct NavRecord {
   hal::Ephemeris eph;
   int line = 0;
+  // The satellite clock, which the HAL's EPHEMERIS does not carry: used by
+  // the reader's own navigation fix only. toc in s since GPS week 0.
+  double toc_s = 0.0;
+  std::array<double, 3> af{};
+  double tgd_s = 0.0;
 };
 
 std::vector<ObsEpoch> readObservations(const std::string& path);

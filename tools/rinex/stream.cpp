@@ -15,10 +15,10 @@ namespace gpsatt::rinex {
 
 namespace {
 
-constexpr double kC = 2.99792458e8;          // m/s
-constexpr double kMu = 3.986005e14;          // m^3/s^2, IS-GPS-200
-constexpr double kOmegaE = 7.2921151467e-5;  // rad/s, IS-GPS-200
-constexpr double kNsPerWeek = 604800e9;
+constexpr double kC = 2.99792458e8;               // m/s
+constexpr double kMu = 3.986005e14;               // m^3/s^2, IS-GPS-200
+constexpr double kOmegaE = 7.2921151467e-5;       // rad/s, IS-GPS-200
+constexpr double kRelativity = -4.442807633e-10;  // s/m^0.5, IS-GPS-200 F
 
 double seconds(const hal::GpsTime& t) {
   return static_cast<double>(t.week) * 604800.0 + static_cast<double>(t.tow_ns) * 1e-9;
@@ -29,7 +29,7 @@ bool notAfter(const hal::GpsTime& a, const hal::GpsTime& b) {
 
 // The broadcast set's ECEF position at GPS time t_s (s since week 0),
 // IS-GPS-200 Table 20-IV: our own evaluation, for the navigation fix only.
-Eigen::Vector3d satellitePosition(const hal::Ephemeris& e, double t_s) {
+Eigen::Vector3d satellitePosition(const hal::Ephemeris& e, double t_s, double* ek_out) {
   const double a = e.sqrt_a * e.sqrt_a;
   const double tk = t_s - (e.toe_week * 604800.0 + e.toe_s);
   const double mk = e.m0 + (std::sqrt(kMu / (a * a * a)) + e.delta_n) * tk;
@@ -41,6 +41,7 @@ Eigen::Vector3d satellitePosition(const hal::Ephemeris& e, double t_s) {
       break;
     }
   }
+  *ek_out = ek;
   const double v = std::atan2(std::sqrt(1.0 - e.e * e.e) * std::sin(ek), std::cos(ek) - e.e);
   const double phi = v + e.omega;
   const double s2 = std::sin(2.0 * phi), c2 = std::cos(2.0 * phi);
@@ -60,7 +61,7 @@ struct Fix {
 
 // Single-point position from one antenna's pseudoranges: light time,
 // Earth rotation during it, a receiver clock; no atmosphere (docs/rinex.md).
-Fix pointPosition(const std::vector<std::pair<const hal::Ephemeris*, double>>& obs, double t_s) {
+Fix pointPosition(const std::vector<std::pair<const NavRecord*, double>>& obs, double t_s) {
   Fix f;
   if (obs.size() < 4) {
     return f;
@@ -70,15 +71,21 @@ Fix pointPosition(const std::vector<std::pair<const hal::Ephemeris*, double>>& o
     Eigen::MatrixXd h(obs.size(), 4);
     Eigen::VectorXd dz(obs.size());
     for (std::size_t i = 0; i < obs.size(); ++i) {
+      const NavRecord& nr = *obs[i].first;
       const double tau = (obs[i].second - x(3)) / kC;
-      const Eigen::Vector3d s = satellitePosition(*obs[i].first, t_s - tau);
+      double ek = 0.0;
+      const Eigen::Vector3d s = satellitePosition(nr.eph, t_s - tau, &ek);
+      // The satellite clock (IS-GPS-200 20.3.3.3.3.1: polynomial, relativity, TGD for L1).
+      const double dt = t_s - tau - nr.toc_s;
+      const double clock = nr.af[0] + nr.af[1] * dt + nr.af[2] * dt * dt +
+                           kRelativity * nr.eph.e * nr.eph.sqrt_a * std::sin(ek) - nr.tgd_s;
       const double th = kOmegaE * tau;  // ECEF at transmission -> at reception
       const Eigen::Vector3d sr(std::cos(th) * s.x() + std::sin(th) * s.y(),
                                -std::sin(th) * s.x() + std::cos(th) * s.y(), s.z());
       const Eigen::Vector3d d = sr - x.head<3>();
       const double rho = d.norm();
       h.row(static_cast<Eigen::Index>(i)) << -d.x() / rho, -d.y() / rho, -d.z() / rho, 1.0;
-      dz(static_cast<Eigen::Index>(i)) = obs[i].second - (rho + x(3));
+      dz(static_cast<Eigen::Index>(i)) = obs[i].second + kC * clock - (rho + x(3));
     }
     const Eigen::Vector4d dx = h.colPivHouseholderQr().solve(dz);
     x += dx;
@@ -147,7 +154,7 @@ std::vector<std::uint8_t> buildStream(const std::array<std::string, hal::kAntenn
   Encoder enc(&out);
   StreamStats st;
   std::size_t next_nav = 0;
-  std::map<int, const hal::Ephemeris*> current;  // PRN -> the latest set received
+  std::map<int, const NavRecord*> current;  // PRN -> the latest set received
   std::array<std::map<int, Track>, hal::kAntennas> track;
   std::uint64_t k = 0;
   for (const auto& [key, per] : epochs) {
@@ -181,7 +188,7 @@ std::vector<std::uint8_t> buildStream(const std::array<std::string, hal::kAntenn
     }
     for (; next_nav < nav.size() && notAfter(nav[next_nav].eph.time, now); ++next_nav) {
       enc.send(nav[next_nav].eph, hal::Apid::Ephemeris, nav_path, nav[next_nav].line);
-      current[nav[next_nav].eph.prn] = &nav[next_nav].eph;
+      current[nav[next_nav].eph.prn] = &nav[next_nav];
       ++st.ephemerides;
     }
     // The channels: antenna 0's satellites in its order, then the others'.
@@ -206,7 +213,7 @@ std::vector<std::uint8_t> buildStream(const std::array<std::string, hal::kAntenn
     m.time = now;
     m.format = hal::kFormatRawPhase;
     m.n_channels = static_cast<std::uint8_t>(prns.size());
-    std::vector<std::pair<const hal::Ephemeris*, double>> ranges;
+    std::vector<std::pair<const NavRecord*, double>> ranges;
     for (std::size_t c = 0; c < prns.size(); ++c) {
       hal::MeasurementChannel& ch = m.channels[c];
       ch.prn = static_cast<std::uint8_t>(prns[c]);
