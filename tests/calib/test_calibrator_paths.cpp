@@ -143,6 +143,9 @@ TEST(CalibratorPaths, ParametersOutOfRangeAreRefusedOneAtATime) {
 TEST(CalibratorPaths, SettingsBeforeConfigurationAreNotReady) {
   static Calibrator fresh;
   CHECK(fresh.set_lm_settings(LmSettings{}) == Status::NotReady);
+  std::array<double, Mlp::parameter_count(3)> net{};
+  CHECK(fresh.install(3, net.data(), 0.0) == Status::NotReady);
+  CHECK_FALSE(fresh.report().active);
   CHECK_FALSE(fresh.configured());
 }
 
@@ -272,6 +275,39 @@ TEST(CalibratorPaths, ACorrectionOfAnInputWithoutAnImageIsRefusedAndCounted) {
   UNSIGNED_LONGS_EQUAL(before + 3, g_cal.report().correction_rejects);
   CHECK(g_cal.correct(Vec3(0.0, 0.0, 1.0), &out) == Status::Ok);
   DOUBLES_EQUAL(1.0, out.z(), 0.0);  // the identity: no active network
+}
+
+// A network from the ground or the store (Calibrator::install): refused
+// before configuration (above), while training, for the radial-basis model,
+// for another size, a null or non-finite table or a non-finite validation
+// mse, each leaving the identity in force.
+TEST(CalibratorPaths, AnInstalledNetworkIsRefusedUnlessItFitsAndNoTrainingRuns) {
+  configure(0);
+  std::array<double, Mlp::parameter_count(3)> net{};
+  net[4] = 0.125;
+  CHECK(g_cal.begin_training(&g_window, false) == Status::Ok);
+  CHECK(g_cal.install(3, net.data(), 1e-6) == Status::NotReady);  // while training
+  g_cal.abort_training();
+  CHECK(g_cal.install(3, nullptr, 1e-6) == Status::InvalidArgument);
+  CHECK(g_cal.install(4, net.data(), 1e-6) == Status::InvalidArgument);  // another size
+  CHECK(g_cal.install(3, net.data(), kNaN) == Status::NotFinite);
+  net[7] = kNaN;
+  CHECK(g_cal.install(3, net.data(), 1e-6) == Status::NotFinite);  // the table itself
+  CHECK_FALSE(g_cal.report().active);
+  net[7] = 0.0;
+  CHECK(g_cal.install(3, net.data(), 1e-6) == Status::Ok);
+  CHECK(g_cal.report().active);
+  DOUBLES_EQUAL(1e-6, g_cal.report().active_validation_mse, 0.0);
+  DOUBLES_EQUAL(0.125, g_cal.active().parameters()[4], 0.0);
+  // The radial-basis model holds no network table.
+  CalibratorParams rbf = params(0);
+  rbf.kind = gpsatt::calib::CalibratorKind::Rbf;
+  rbf.rbf_spacing = 0.25;
+  rbf.rbf_ridge = 1e-4;
+  rbf.rbf_cg_iterations = 60;
+  CHECK(g_cal.configure(rbf) == Status::Ok);
+  CHECK(g_cal.install(3, net.data(), 1e-6) == Status::NotReady);
+  CHECK_FALSE(g_cal.report().active);
 }
 
 TEST_GROUP(MlpRefusals){};

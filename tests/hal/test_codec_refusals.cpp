@@ -1,5 +1,6 @@
 // Codec: every packet type refuses a time beyond the week, a buffer one
-// byte short and a null buffer, and still encodes into an exact one; the
+// byte short and a null buffer, and still encodes into an exact one (a
+// table segment also a length outside 1..512); the
 // APID queries answer "unknown" (or zero) for an APID the ICD does not have.
 #include "hal/codec.hpp"
 #include "hal/packets.hpp"
@@ -51,6 +52,30 @@ TEST(CodecRefusals, EveryPacketTypeRefusesABadTimeAShortBufferAndANullOne) {
   check_refusals(gpsatt::hal::TmCalibration{}, "tm calibration");
   check_refusals(gpsatt::hal::TmEvent{}, "tm event");
   check_refusals(gpsatt::hal::TmHealth{}, "tm health");
+}
+
+// TABLE_UPLOAD and TM_TABLE: the same refusals, and a segment of no byte
+// or of more than 512 is not encoded at all.
+TEST(CodecRefusals, ATableSegmentRefusesTheSameAndALengthOutsideOneTo512) {
+  gpsatt::hal::TableUpload up;
+  up.count = 1;
+  up.image_length = 1;
+  up.length = 1;
+  check_refusals(up, "table upload");
+  gpsatt::hal::TmTable tm;
+  tm.count = 1;
+  tm.image_length = 1;
+  tm.length = 1;
+  check_refusals(tm, "tm table");
+  for (const std::uint16_t length : {std::uint16_t{0}, std::uint16_t{513}}) {
+    up.length = length;
+    tm.length = length;
+    const EncodeResult a = gpsatt::hal::encode(up, 1, g_buf.data(), g_buf.size());
+    const EncodeResult b = gpsatt::hal::encode(tm, 1, g_buf.data(), g_buf.size());
+    CHECK(a.status == HalStatus::InvalidArgument);
+    CHECK(b.status == HalStatus::InvalidArgument);
+    UNSIGNED_LONGS_EQUAL(0, a.size + b.size);
+  }
 }
 
 TEST(CodecRefusals, APacketOfAnApidNotInTheIcdIsNotEncoded) {

@@ -1,14 +1,17 @@
 // The stateless parse_packet() refusals, and the ground-only TM checks'
 // structural refusals of TM_ATTITUDE and TM_LOS (hal/tm_checks.cpp): a
 // sound packet of each, one field changed, the CRC sealed again, so only
-// the field check can refuse it.
+// the field check can refuse it. Also the uplink checks called directly:
+// a table segment shorter than its fixed part, a body of a TM APID.
 #include <cstdint>
 #include <cstring>
 
+#include "hal/apid_table.hpp"
 #include "hal/codec.hpp"
 #include "hal/crc16.hpp"
 #include "hal/decoder.hpp"
 #include "hal/tm_checks.hpp"
+#include "hal/uplink_checks.hpp"
 #include "tests/hal/samples.hpp"
 
 #include "CppUTest/TestHarness.h"
@@ -110,4 +113,31 @@ TEST(TmChecks, LosWithANonFiniteDirectionIsRefused) {
   encode_sample(kTmLosSample);
   nan_at(kUser + 2);  // channel 0's raw LOS x
   CHECK(parse() == DecodeStatus::NotFinite);
+}
+
+TEST_GROUP(UplinkChecks){};
+
+// The decoder's length table admits neither (ICD section 2); the checks
+// refuse them on their own too.
+TEST(UplinkChecks, ASegmentShorterThanItsFixedPartAndABodyOfATmApidAreRefused) {
+  std::uint8_t user[16] = {0x12, 0x34};
+  TableSegment seg;
+  seg.transaction = 0xBEEF;
+  for (std::size_t n = 0; n < detail::kTableSegmentFixed; ++n) {
+    CHECK(parse_table_segment(user, n, &seg) == DecodeStatus::BadLength);
+    UNSIGNED_LONGS_EQUAL(0xBEEF, seg.transaction);  // not one byte read past n
+  }
+  user[0] = 0;
+  user[1] = 0;
+  user[3] = 1;  // count 1 (after the transaction and the index)
+  user[5] = 1;  // image length 1 (big-endian)
+  user[7] = 1;  // length 1
+  CHECK(parse_table_segment(user, detail::kTableSegmentFixed + 1, &seg) == DecodeStatus::Accepted);
+  UNSIGNED_LONGS_EQUAL(1, seg.length);
+  const Apid tm[] = {Apid::TmAttitude, Apid::TmLos,    Apid::TmCalibration,
+                     Apid::TmEvent,    Apid::TmHealth, Apid::TmTable};
+  for (const Apid a : tm) {
+    const BodyInput in{a, GpsTime{}, user, sizeof user};
+    CHECK(check_uplink_body(in, &g_out) == DecodeStatus::UnknownApid);
+  }
 }

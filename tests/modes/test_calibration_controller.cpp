@@ -1,5 +1,6 @@
 #include "fsw/modes/calibration_controller.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 
@@ -478,4 +479,52 @@ TEST(CalibrationController, TheRadialBasisOptionCalibratesInBothModesInBoundedFr
     // unknown (against the truth: the part the epoch attitudes absorb stays).
     CHECK(after < (mode == CalibrationMode::Known ? 0.02 : 0.7) * before);
   }
+}
+
+// The store's restore and the table upload (install_network, enter_correct,
+// restore_epoch, restore_entry): refused before configuration, while a
+// training runs, a network put in force that is not there, a window
+// restored outside COLLECT.
+TEST(CalibrationController, TheRestoreAndTheUploadAreRefusedUnconfiguredOrWhileTraining) {
+  static CalibrationController fresh;  // never configured
+  std::array<double, calib::Mlp::parameter_count(8)> net{};
+  net[2] = 0.25;
+  const std::array<double, 4> unit{1.0, 0.0, 0.0, 0.0};
+  phase_buffer::Entry entry;
+  entry.prn = 3;
+  entry.ref = {0.1, 0.2};
+  entry.raw = {0.1, 0.2};
+  const CalibrationController::TrainedFigures fig{1e-6, 2e-6, 40, 1};
+  CHECK(fresh.install_network(8, net.data(), 2e-6) == Status::NotReady);
+  CHECK(fresh.enter_correct(true, fig) == Status::NotReady);
+  CHECK(fresh.restore_epoch(300.0, unit, 0) == Status::NotReady);
+  CHECK(fresh.restore_entry(entry) == Status::NotReady);
+  CHECK(fresh.mode() == Mode::Collect);
+
+  ControllerParams p = small_params(CalibrationMode::Known);
+  p.lm_iterations_per_frame = 1;  // the training outlasts the frame that starts it
+  CHECK(g_ctl.configure(p) == Status::Ok);
+  (void)run_frames(10.0 * kArcmin, Vec3::Zero(), true, 30);
+  CHECK(g_ctl.mode() == Mode::Train);
+  CHECK(g_ctl.install_network(8, net.data(), 2e-6) == Status::NotReady);
+  CHECK(g_ctl.enter_correct(true, fig) == Status::NotReady);
+  CHECK(g_ctl.restore_epoch(1e6, unit, 0) == Status::NotReady);
+  CHECK(g_ctl.restore_entry(entry) == Status::NotReady);
+  CHECK(g_ctl.mode() == Mode::Train);
+  UNSIGNED_LONGS_EQUAL(30, g_ctl.window().size());
+  CHECK_FALSE(g_ctl.calibrator().report().active);
+
+  // COLLECT, the window emptied: no network to put in force.
+  g_ctl.restart();
+  CHECK(g_ctl.enter_correct(false, fig) == Status::NotReady);
+  CHECK(g_ctl.mode() == Mode::Collect);
+  CHECK(g_ctl.restore_epoch(300.0, unit, 0) == Status::Ok);
+  CHECK(g_ctl.restore_entry(entry) == Status::Ok);
+  UNSIGNED_LONGS_EQUAL(1, g_ctl.report().window_epochs);
+  CHECK(g_ctl.install_network(8, net.data(), 2e-6) == Status::Ok);
+  CHECK(g_ctl.enter_correct(false, fig) == Status::Ok);
+  CHECK(g_ctl.mode() == Mode::Correct);
+  UNSIGNED_LONGS_EQUAL(40, g_ctl.report().lm_iterations);
+  CHECK(g_ctl.restore_epoch(600.0, unit, 0) == Status::NotReady);  // CORRECT: no window restore
+  CHECK(g_ctl.restore_entry(entry) == Status::NotReady);
 }

@@ -56,3 +56,14 @@ TEST(ModeMachine, RestartFromAnyModeCollects) {
   CHECK(m.mode() == Mode::Collect);
   UNSIGNED_LONGS_EQUAL(2, m.counters().restarts);
 }
+
+TEST(ModeMachine, ALoadedCalibrationIsRefusedWhileTrainingAndCorrectsOtherwise) {
+  CHECK(m.window_full() == Status::Ok);
+  CHECK(m.calibration_loaded() == Status::Rejected);
+  CHECK(m.mode() == Mode::Train);
+  UNSIGNED_LONGS_EQUAL(1, m.counters().refused);
+  CHECK(m.training_finished(Training::Failed) == Status::Ok);
+  CHECK(m.calibration_loaded() == Status::Ok);
+  CHECK(m.mode() == Mode::Correct);
+  UNSIGNED_LONGS_EQUAL(1, m.counters().refused);
+}

@@ -1,10 +1,11 @@
 // Phase buffer: the refusals of a bad epoch attitude component by component,
-// of an entry whose PRN or LOS is out of range, and reads beyond the window
-// caught by assertions.
+// of an entry whose PRN or LOS is out of range, reads beyond the window
+// caught by assertions, and the NV restore's refusals of an epoch or entry.
 #include "fsw/phase_buffer/phase_buffer.hpp"
 #include "tests/support/assert_capture.hpp"
 #include "tests/support/constants.hpp"
 
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -24,6 +25,7 @@ PhaseBuffer g_window;  // 176 KiB: never a local
 }  // namespace
 
 TEST_GROUP(PhaseBufferErrors){void setup() override{g_window.clear();
+g_window.set_policy(gpsatt::phase_buffer::FullPolicy::Refuse);
 }
 }
 ;
@@ -71,4 +73,69 @@ TEST(PhaseBufferErrors, ReadsBeyondTheWindowAreAssertedAndStayInsideIt) {
   UNSIGNED_LONGS_EQUAL(3, capture.failures());
   UNSIGNED_LONGS_EQUAL(7, g_window.entry(0, 1000).prn);  // beyond the capacity: the first
   UNSIGNED_LONGS_EQUAL(4, capture.failures());
+}
+
+// The non-volatile store's restore (fsw/app/nv_restore.cpp) checks what it
+// puts back as begin_epoch and add_entry check theirs.
+TEST(PhaseBufferErrors, ARestoredEpochThatIsNotAfterTheNewestOrNotUnitIsRejected) {
+  const std::array<double, 4> unit{1.0, 0.0, 0.0, 0.0};
+  const std::array<double, 4> long_q{1.0, 0.1, 0.0, 0.0};
+  const std::array<double, 4> nan_q{1.0, kNaN, 0.0, 0.0};
+  const std::uint8_t valid = gpsatt::phase_buffer::kEpochAttitudeValid;
+  CHECK(g_window.restore_epoch(300.0, unit, valid) == Status::Ok);
+  const std::uint32_t before = g_window.counters().epochs_rejected;
+  CHECK(g_window.restore_epoch(300.0, unit, valid) == Status::Rejected);  // not after the newest
+  CHECK(g_window.restore_epoch(kNaN, unit, valid) == Status::Rejected);
+  CHECK(g_window.restore_epoch(301.0, long_q, valid) == Status::Rejected);  // not unit
+  CHECK(g_window.restore_epoch(301.0, nan_q, 0) == Status::Rejected);
+  CHECK(g_window.restore_epoch(301.0, unit, 0x02) == Status::Rejected);  // an unknown flag
+  UNSIGNED_LONGS_EQUAL(before + 5, g_window.counters().epochs_rejected);
+  UNSIGNED_LONGS_EQUAL(1, g_window.size());
+  CHECK(g_window.restore_epoch(301.0, long_q, 0) == Status::Ok);  // no reference: not checked unit
+  UNSIGNED_LONGS_EQUAL(2, g_window.size());
+}
+
+TEST(PhaseBufferErrors, ARestoredEpochIntoAFullWindowIsRefusedWhateverThePolicy) {
+  const std::array<double, 4> unit{1.0, 0.0, 0.0, 0.0};
+  for (std::size_t i = 0; i < PhaseBuffer::capacity(); ++i) {
+    CHECK(g_window.restore_epoch(300.0 + static_cast<double>(i), unit, 0) == Status::Ok);
+  }
+  g_window.set_policy(gpsatt::phase_buffer::FullPolicy::OverwriteOldest);
+  const std::uint32_t before = g_window.counters().epochs_refused_full;
+  CHECK(g_window.restore_epoch(1e7, unit, 0) == Status::Full);
+  UNSIGNED_LONGS_EQUAL(before + 1, g_window.counters().epochs_refused_full);
+  UNSIGNED_LONGS_EQUAL(PhaseBuffer::capacity(), g_window.size());
+  DOUBLES_EQUAL(300.0, g_window.epoch(0).t_s, 0.0);  // the oldest kept
+}
+
+TEST(PhaseBufferErrors, ARestoredEntryIsRefusedWithoutAnEpochOrRoomAndRejectedWhenBad) {
+  gpsatt::phase_buffer::Entry good;
+  good.prn = 7;
+  good.ref = {0.1, 0.2};
+  good.raw = {0.3, 0.4};
+  good.sd_cycles = {0.5F, 0.5F, 1.0F};
+  const std::uint32_t refused = g_window.counters().entries_refused;
+  CHECK(g_window.restore_entry(good) == Status::NotReady);  // no epoch
+  CHECK(g_window.restore_epoch(300.0, {1.0, 0.0, 0.0, 0.0}, 0) == Status::Ok);
+  gpsatt::phase_buffer::Entry bad[7] = {good, good, good, good, good, good, good};
+  bad[0].prn = 0;
+  bad[1].prn = 33;
+  bad[2].flags = 0x08;      // a calibrator bit
+  bad[3].flags = 0x03;      // no axis 3
+  bad[4].ref = {0.8, 0.8};  // outside the unit disk
+  bad[5].raw = {kNaN, 0.0};
+  bad[6].sd_cycles[2] = 2e6F;
+  const std::uint32_t before = g_window.counters().entries_rejected;
+  for (const auto& e : bad) {
+    CHECK(g_window.restore_entry(e) == Status::Rejected);
+  }
+  UNSIGNED_LONGS_EQUAL(before + 7, g_window.counters().entries_rejected);
+  UNSIGNED_LONGS_EQUAL(0, g_window.epoch(0).n_entries);
+  for (std::size_t c = 0; c < PhaseBuffer::kEntryCapacity; ++c) {
+    CHECK(g_window.restore_entry(good) == Status::Ok);
+  }
+  CHECK(g_window.restore_entry(good) == Status::Full);
+  UNSIGNED_LONGS_EQUAL(refused + 2, g_window.counters().entries_refused);
+  UNSIGNED_LONGS_EQUAL(PhaseBuffer::kEntryCapacity, g_window.epoch(0).n_entries);
+  UNSIGNED_LONGS_EQUAL(before + 7, g_window.counters().entries_rejected);
 }

@@ -1,7 +1,7 @@
 // Scheduler: configure's refusals one condition at a time, the clamp of a
 // gap's missing-epoch count, a stage table entry without a name, misuse
-// outside a frame caught by assertions (and harmless after them), and the
-// epoch classes' names.
+// outside a frame caught by assertions (and harmless after them), the
+// epoch classes' names, and the frame watchdog outside a frame and once expired.
 #include "fsw/scheduler/scheduler.hpp"
 #include "tests/support/assert_capture.hpp"
 
@@ -129,4 +129,34 @@ TEST(SchedulerErrors, EveryEpochClassHasItsName) {
   STRCMP_EQUAL("off-grid", epoch_class_name(EpochClass::OffGrid));
   STRCMP_EQUAL("invalid", epoch_class_name(EpochClass::Invalid));
   STRCMP_EQUAL("unknown", epoch_class_name(static_cast<EpochClass>(77)));  // a corrupted byte
+}
+
+TEST(SchedulerErrors, TheWatchdogIsQuietOutsideAFrameAndExpiresOnceAFrame) {
+  Scheduler s;
+  SchedulerParams p;
+  p.watchdog_ticks = 100;
+  CHECK(s.configure(p, &clock_ticks, nullptr) == Status::Ok);
+  g_ticks = 1000;
+  CHECK_FALSE(s.watchdog_expired(0));  // no frame open
+  CHECK(s.begin_frame(kT0) == Status::Ok);
+  g_ticks = 1100;
+  CHECK_FALSE(s.watchdog_expired(1));  // at the limit
+  g_ticks = 1101;
+  CHECK_TRUE(s.watchdog_expired(2));
+  g_ticks = 1000;  // even a clock that went back: the frame stays expired
+  CHECK_TRUE(s.watchdog_expired(3));
+  UNSIGNED_LONGS_EQUAL(1, s.counters().watchdog_expiries);
+  UNSIGNED_LONGS_EQUAL(2, s.report().watchdog_stage);  // the first stage it stopped
+  UNSIGNED_LONGS_EQUAL(101, s.report().watchdog_ticks);
+  (void)s.end_frame();
+  g_ticks = 5000;
+  CHECK_FALSE(s.watchdog_expired(0));  // closed again
+  // Without a watchdog it never expires.
+  Scheduler none;
+  CHECK(none.configure(SchedulerParams{}, &clock_ticks, nullptr) == Status::Ok);
+  CHECK(none.begin_frame(kT0) == Status::Ok);
+  g_ticks = ~0ULL;
+  CHECK_FALSE(none.watchdog_expired(0));
+  (void)none.end_frame();
+  UNSIGNED_LONGS_EQUAL(0, none.counters().watchdog_expiries);
 }
