@@ -1,7 +1,7 @@
 # The app unit: the FlightModule's unit tests (flight, every target) and the
 # end-to-end chain checks (host: simulator -> pipe -> gpsatt-fsw -> gpsatt-tm).
 gpsatt_add_test(app SOURCES test_params.cpp module_fixture.cpp test_flight_module.cpp test_epoch_gaps.cpp test_health.cpp
-  test_health_stream.cpp test_table_commands.cpp test_fdir.cpp LIBS gpsatt_hal_tm)
+  test_health_stream.cpp test_table_commands.cpp test_fdir.cpp test_fdir_thresholds.cpp LIBS gpsatt_hal_tm)
 
 if(GPSATT_HOST_PROGRAMS)
   foreach(check exact noise)

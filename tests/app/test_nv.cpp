@@ -2,7 +2,11 @@
 // "NV in the flight module"), on the simulator's stream (host only): a reset
 // in COLLECT resumes with the epochs collected, a reset in CORRECT flies the
 // next frame calibrated by the same network, a store with one flipped bit
-// is refused with its event, and a module without a store saves nothing.
+// is refused with its event, and a module without a store saves nothing;
+// records sound for the store that the module would not write (a state, a
+// window, ephemerides) refused each with its status and event, a window
+// restored in part not trusted, a device too small, a write the device
+// refuses, and a boot with any one of its reads failing.
 //
 // A reset here is what the harness does to gpsatt-fsw: the module object
 // rebuilt in place (all its RAM lost), configured and initialised again,
@@ -10,6 +14,7 @@
 #include "fsw/app/flight_module.hpp"
 #include "tests/app/module_fixture.hpp"
 #include "fsw/app/nv.hpp"
+#include "fsw/app/nv_bytes.hpp"
 #include "hal/decoder.hpp"
 #include "hal/events.hpp"
 #include "hal/nv_store.hpp"
@@ -19,11 +24,13 @@
 #include "sim/scenario.hpp"
 #include "sim/simulator.hpp"
 #include "tests/support/fake_links.hpp"
+#include "tests/support/fake_nv_device.hpp"
 #include "tests/support/ground.hpp"
 
 #include <array>
 #include <cstddef>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <new>
 #include <vector>
@@ -85,17 +92,21 @@ app::Params params(std::uint16_t window) {
   return p;
 }
 
-// Power-on: the module rebuilt in place, configured, initialised, attached.
-// With `store` false no store is attached.
-void boot(const app::Params& p, bool store) {
+// Power-on: the module rebuilt in place, configured, initialised and (with
+// a device) attached; the attach's status.
+hal::NvStatus boot_on(const app::Params& p, hal::NvDevice* device) {
   g_module.~FlightModule();
   new (&g_module) app::FlightModule();
   gpsatt::param::Id bad = gpsatt::param::Id::None;
   CHECK(g_module.configure(p, &bad) == Status::Ok);
   CHECK(g_module.init(&g_up, &g_down, nullptr, nullptr) == Status::Ok);
-  if (store) {
-    CHECK(g_module.attach_nv(&g_nv) == hal::NvStatus::Ok);
-  }
+  return device != nullptr ? g_module.attach_nv(device) : hal::NvStatus::NotConfigured;
+}
+
+// With `store` false no store is attached.
+void boot(const app::Params& p, bool store) {
+  const hal::NvStatus s = boot_on(p, store ? &g_nv : nullptr);
+  CHECK(!store || s == hal::NvStatus::Ok);
 }
 
 int events_of(hal::EventId id, hal::TmEvent* last) {
@@ -309,4 +320,355 @@ TEST(FlightModuleNv, AnUploadIsRefusedWhileTrainingAndKeptOverAResetOtherwise) {
   CHECK(g_module.mode() == Mode::Correct);
   MEMCMP_EQUAL(g_image.params.data(), g_module.calibration().calibrator().active().parameters(),
                g_image.parameter_count() * sizeof(double));
+}
+
+// ------------------------------------------------------------ records the restore refuses
+//
+// Each record below is sound for the store (its CRCs hold) but not for the
+// module, written with the store's own save(); the restore refuses it with
+// its status, applies none of it, and raises NvRecordRefused with the first
+// packet.
+
+namespace {
+
+void write_record(std::size_t record, const std::uint8_t* b, std::size_t n) {
+  hal::NvStore s;
+  CHECK(s.configure(&g_nv, app::kNvLayout, app::kNvRecords) == hal::NvStatus::Ok);
+  CHECK(s.save(record, b, n) == hal::NvStatus::Ok);
+}
+
+// A state record (nv.hpp): COLLECT, the parameters' calibration mode and
+// hidden units, no flag; `edit` may change one field first.
+struct State {
+  std::uint8_t mode = 0;
+  std::uint8_t cal_mode = static_cast<std::uint8_t>(app::Params{}.calibration_mode);
+  std::uint8_t hidden = app::Params{}.hidden_units;
+  std::uint8_t flags = 0;
+  std::uint32_t week = 1134;
+  double sow = 0.0;
+  double loss = 0.0;
+  double validation_loss = 0.0;
+  std::uint16_t reserved = 0;
+};
+
+void write_state(const State& st) {
+  std::array<std::uint8_t, app::kNvStateBytes> b{};
+  app::nv_bytes::Put p{b.data()};
+  p.u8(st.mode);
+  p.u8(st.cal_mode);
+  p.u8(st.hidden);
+  p.u8(st.flags);
+  p.u32(st.week);
+  p.f64(st.sow);
+  p.f64(st.loss);
+  p.f64(st.validation_loss);
+  p.u32(0);
+  p.u16(0);
+  p.u16(st.reserved);
+  write_record(app::kNvState, b.data(), b.size());
+}
+
+// A window record: its header, then epochs of `entries` good entries each.
+struct WindowBytes {
+  std::vector<std::uint8_t> b;
+  void header(std::uint16_t epochs, std::uint8_t cal_mode, std::uint8_t zero) {
+    b.resize(app::kNvWindowHeaderBytes);
+    app::nv_bytes::Put p{b.data()};
+    p.u16(epochs);
+    p.u8(cal_mode);
+    p.u8(zero);
+  }
+  void epoch(double t_s, std::uint8_t entries) {
+    const std::size_t at = b.size();
+    b.resize(at + app::kNvEpochBytes);
+    app::nv_bytes::Put p{b.data() + at};
+    p.f64(t_s);
+    for (const double c : {1.0, 0.0, 0.0, 0.0}) {
+      p.f64(c);
+    }
+    p.u8(entries);
+    p.u8(0);
+  }
+  void entry(std::uint8_t prn) {
+    const std::size_t at = b.size();
+    b.resize(at + app::kNvEntryBytes);
+    app::nv_bytes::Put p{b.data() + at};
+    for (const double c : {0.1, 0.2, 0.1, 0.2}) {
+      p.f64(c);
+    }
+    for (const float sd : {0.5F, 0.5F, 1.0F}) {
+      p.f32(sd);
+    }
+    p.u8(prn);
+    p.u8(0);
+  }
+  void write() const { write_record(app::kNvWindow, b.data(), b.size()); }
+};
+
+const std::uint8_t kCalMode = static_cast<std::uint8_t>(app::Params{}.calibration_mode);
+
+// Boots on the crafted store, then one packet (the simulator's first
+// epoch) raises the boot's events; the refusals' events in *refused.
+void boot_and_first_packet(int* refused, hal::TmEvent* last) {
+  boot(params(8), true);
+  g_down = {};
+  Stream st("unknown");
+  st.epochs(1);
+  run_to_end();
+  *refused = events_of(hal::EventId::NvRecordRefused, last);
+}
+
+}  // namespace
+
+TEST(FlightModuleNv, AWindowOfAnotherCalibrationOrWithABadHeaderIsRefused) {
+  write_state(State{});
+  for (int k = 0; k < 3; ++k) {
+    WindowBytes w;
+    if (k == 0) {
+      w.header(1, static_cast<std::uint8_t>(kCalMode ^ 1U), 0);  // the other mode's window
+    } else if (k == 1) {
+      w.header(1, kCalMode, 1);  // the reserved byte set
+    } else {
+      w.header(static_cast<std::uint16_t>(gpsatt::cap::kWindowEpochs + 1), kCalMode, 0);
+    }
+    w.epoch(300.0, 1);
+    w.entry(5);
+    w.write();
+    int refused = 0;
+    hal::TmEvent e;
+    boot_and_first_packet(&refused, &e);
+    const hal::NvStatus want = k == 0 ? hal::NvStatus::Foreign : hal::NvStatus::Corrupt;
+    CHECK(g_module.nv_boot().status[app::kNvWindow] == want);
+    CHECK_TRUE(g_module.nv_boot().restored);  // the state was
+    UNSIGNED_LONGS_EQUAL(0, g_module.nv_boot().window_epochs);
+    LONGS_EQUAL(1, refused);
+    DOUBLES_EQUAL(3.0, e.args[0], 0.0);  // the window's record id
+    DOUBLES_EQUAL(static_cast<double>(want), e.args[1], 0.0);
+  }
+}
+
+TEST(FlightModuleNv, AWindowRestoredInPartIsNotTrustedAndTheWindowStartsEmpty) {
+  write_state(State{});
+  for (int k = 0; k < 6; ++k) {
+    WindowBytes w;
+    w.header(2, kCalMode, 0);
+    w.epoch(300.0, 1);  // a sound first epoch ...
+    w.entry(5);
+    if (k == 0) {
+      w.epoch(600.0, gpsatt::cap::kMaxChannels + 1);  // ... then more channels than a frame has
+    } else if (k == 1) {
+      w.epoch(300.0, 1);  // not after the first: the phase buffer refuses it
+      w.entry(5);
+    } else if (k == 2) {
+      w.epoch(600.0, 1);
+      w.entry(0);  // PRN 0: refused
+    } else if (k == 3) {
+      w.epoch(600.0, 2);  // two entries announced, one stored
+      w.entry(5);
+    } else if (k == 4) {
+      // the second epoch missing
+    } else {
+      w.epoch(600.0, 1);
+      w.entry(5);
+      w.b.push_back(0);  // a byte past the last entry
+    }
+    w.write();
+    int refused = 0;
+    hal::TmEvent e;
+    boot_and_first_packet(&refused, &e);
+    CHECK_TEXT(g_module.nv_boot().status[app::kNvWindow] == hal::NvStatus::Corrupt,
+               "a window restored in part");
+    UNSIGNED_LONGS_EQUAL(0, g_module.nv_boot().window_epochs);
+    UNSIGNED_LONGS_EQUAL(0, g_module.counters().nv.epochs_restored);
+    LONGS_EQUAL(1, refused);
+    DOUBLES_EQUAL(3.0, e.args[0], 0.0);
+  }
+  // The same record without the fault restores both epochs.
+  WindowBytes w;
+  w.header(2, kCalMode, 0);
+  w.epoch(300.0, 1);
+  w.entry(5);
+  w.epoch(600.0, 1);
+  w.entry(6);
+  w.write();
+  boot(params(8), true);
+  CHECK(g_module.nv_boot().status[app::kNvWindow] == hal::NvStatus::Ok);
+  UNSIGNED_LONGS_EQUAL(2, g_module.nv_boot().window_epochs);
+}
+
+TEST(FlightModuleNv, AStateThisModuleWouldNotWriteIsRefused) {
+  for (int k = 0; k < 9; ++k) {
+    State st;
+    switch (k) {
+      case 0:
+        st.mode = 3;
+        break;  // no such mode
+      case 1:
+        st.cal_mode = 9;
+        break;
+      case 2:
+        st.hidden = 0;
+        break;
+      case 3:
+        st.flags = 0x08;
+        break;
+      case 4:
+        st.reserved = 1;
+        break;
+      case 5:
+        st.sow = 604800.0;
+        break;
+      case 6:
+        st.sow = -1.0;
+        break;
+      case 7:
+        st.week = 0x80000000U;
+        break;  // a negative week
+      default:
+        st.loss = std::numeric_limits<double>::quiet_NaN();
+        break;
+    }
+    write_state(st);
+    int refused = 0;
+    hal::TmEvent e;
+    boot_and_first_packet(&refused, &e);
+    CHECK_TEXT(g_module.nv_boot().status[app::kNvState] == hal::NvStatus::Corrupt, "a bad state");
+    CHECK_FALSE(g_module.nv_boot().restored);
+    LONGS_EQUAL(1, refused);
+    DOUBLES_EQUAL(1.0, e.args[0], 0.0);
+  }
+}
+
+TEST(FlightModuleNv, AStateWithOtherHiddenUnitsRestoresThemBeforeTheWindow) {
+  State st;
+  st.hidden = static_cast<std::uint8_t>(app::Params{}.hidden_units + 4U);
+  write_state(st);
+  boot(params(8), true);
+  CHECK_TRUE(g_module.nv_boot().restored);
+  UNSIGNED_LONGS_EQUAL(st.hidden, g_module.params().hidden_units);
+  UNSIGNED_LONGS_EQUAL(st.hidden, g_module.calibration().calibrator().active().hidden());
+}
+
+TEST(FlightModuleNv, AnEphemerisRecordOfTooManySetsOrAnUnhealthyOneIsRefused) {
+  Stream st("unknown");
+  boot(params(8), true);
+  st.epochs(2);  // the simulator's ephemerides into the store
+  run_to_end();
+  hal::NvStore s;
+  CHECK(s.configure(&g_nv, app::kNvLayout, app::kNvRecords) == hal::NvStatus::Ok);
+  std::vector<std::uint8_t> rec(app::kNvEphemerisBytes);
+  hal::NvOpenInfo info;
+  CHECK(s.load(app::kNvEphemeris, rec.data(), rec.size(), &info) == hal::NvStatus::Ok);
+  rec.resize(info.length);
+  CHECK(rec[0] > 0);
+  for (int k = 0; k < 3; ++k) {
+    std::vector<std::uint8_t> bad = rec;
+    if (k == 0) {
+      bad[0] = gpsatt::cap::kMaxPrn + 1;  // more sets than PRNs
+    } else if (k == 1) {
+      bad.push_back(0);  // a length that is not 1 + sets * 136
+    } else {
+      bad[2] = 1;  // the first set's health: unhealthy
+    }
+    write_record(app::kNvEphemeris, bad.data(), bad.size());
+    boot(params(8), true);
+    CHECK_TEXT(g_module.nv_boot().status[app::kNvEphemeris] == hal::NvStatus::Corrupt,
+               "ephemerides");
+    UNSIGNED_LONGS_EQUAL(0, g_module.nv_boot().ephemeris_sets);
+    for (std::uint8_t prn = 1; prn <= gpsatt::cap::kMaxPrn; ++prn) {
+      CHECK_FALSE(g_module.ephemerides().has(prn));  // none of the record kept
+    }
+  }
+}
+
+TEST(FlightModuleNv, AStoreIsRefusedBeforeInitOrOnADeviceTooSmallWithItsEvent) {
+  g_module.~FlightModule();
+  new (&g_module) app::FlightModule();
+  CHECK(g_module.attach_nv(&g_nv) == hal::NvStatus::NotConfigured);  // not initialised
+  CHECK_FALSE(g_module.nv_boot().attached);
+  hal::MemoryNvDevice small(g_nv_mem.data(), 4096);  // the layout needs far more
+  CHECK(boot_on(params(8), &small) == hal::NvStatus::NotConfigured);
+  CHECK(g_module.nv_boot().configure == hal::NvStatus::NotConfigured);
+  g_down = {};
+  Stream st("unknown");
+  st.epochs(1);
+  run_to_end();
+  hal::TmEvent e;
+  LONGS_EQUAL(1, events_of(hal::EventId::NvRecordRefused, &e));
+  DOUBLES_EQUAL(0.0, e.args[0], 0.0);  // no record: the store itself
+  DOUBLES_EQUAL(static_cast<double>(hal::NvStatus::NotConfigured), e.args[1], 0.0);
+  UNSIGNED_LONGS_EQUAL(1, g_module.counters().nv.records_refused);
+  UNSIGNED_LONGS_EQUAL(0, g_module.counters().nv.commits);  // nothing saved either
+}
+
+TEST(FlightModuleNv, AStoreDetachedBeforeTheFirstPacketRaisesNoBootEvent) {
+  write_state(State{});
+  CHECK(boot_on(params(8), &g_nv) == hal::NvStatus::Ok);
+  CHECK_TRUE(g_module.nv_boot().restored);
+  CHECK(g_module.attach_nv(nullptr) == hal::NvStatus::NotConfigured);
+  CHECK_FALSE(g_module.nv_boot().attached);
+  g_down = {};
+  Stream st("unknown");
+  st.epochs(1);
+  run_to_end();
+  LONGS_EQUAL(0, events_of(hal::EventId::NvRestored, nullptr));
+  LONGS_EQUAL(0, events_of(hal::EventId::NvRecordRefused, nullptr));
+  UNSIGNED_LONGS_EQUAL(0, g_module.counters().nv.records_refused);
+  UNSIGNED_LONGS_EQUAL(0, g_module.counters().nv.commits);
+}
+
+TEST(FlightModuleNv, AWriteTheDeviceRefusesIsCountedWithItsEventAndTheFrameGoesOn) {
+  gpsatt::test::FaultyNvDevice dev(g_nv_mem.data(), g_nv_mem.size());
+  CHECK(boot_on(params(8), &dev) == hal::NvStatus::Ok);
+  dev.fail_writes = {1, 1000000};  // every write from now on
+  g_down = {};
+  Stream st("unknown");
+  st.epochs(1);
+  run_to_end();
+  UNSIGNED_LONGS_EQUAL(1, g_module.counters().raw_solutions);
+  UNSIGNED_LONGS_EQUAL(0, g_module.counters().nv.commits);
+  const std::uint32_t failures = g_module.counters().nv.write_failures;
+  CHECK(failures >= 1U);
+  hal::TmEvent e;
+  LONGS_EQUAL(static_cast<int>(failures), events_of(hal::EventId::NvWriteFailed, &e));
+  DOUBLES_EQUAL(static_cast<double>(hal::NvStatus::DeviceError), e.args[1], 0.0);
+  dev.rearm();  // healed: the next frame saves what the failed one could not
+  st.epochs(1);
+  run_to_end();
+  CHECK(g_module.counters().nv.commits > 0);
+  UNSIGNED_LONGS_EQUAL(failures, g_module.counters().nv.write_failures);
+}
+
+// A boot whose device fails one read, for every read the boot makes: the
+// record being read is refused (or its older copy taken, when the failed
+// read was of the newer one's CRC pass), never restored in part.
+TEST(FlightModuleNv, ABootWhoseDeviceFailsAnyOneReadNeverRestoresARecordInPart) {
+  Stream st("unknown");
+  boot(params(8), true);
+  st.epochs(5);
+  run_to_end();
+  const std::size_t collected = g_module.calibration().window().size();
+  boot(params(8), true);
+  const std::uint8_t sets = g_module.nv_boot().ephemeris_sets;
+  CHECK(sets > 0);
+  gpsatt::test::FaultyNvDevice dev(g_nv_mem.data(), g_nv_mem.size());
+  int window_errors = 0;
+  int ephemeris_errors = 0;
+  for (std::size_t k = 1; k < 10000; ++k) {
+    dev.rearm();
+    dev.fail_reads = {k, 1};
+    (void)boot_on(params(8), &dev);
+    if (dev.reads < k) {
+      break;  // the boot made fewer reads: every one has failed once
+    }
+    const app::NvBootReport& r = g_module.nv_boot();
+    const std::size_t w = g_module.calibration().window().size();
+    // All of it, its older copy (the frame before: one epoch fewer) or none.
+    CHECK_TEXT(w == 0 || w == collected || w + 1 == collected, "a window restored in part");
+    CHECK_TEXT(r.ephemeris_sets == 0 || r.ephemeris_sets == sets, "ephemerides restored in part");
+    window_errors += r.status[app::kNvWindow] == hal::NvStatus::DeviceError ? 1 : 0;
+    ephemeris_errors += r.status[app::kNvEphemeris] == hal::NvStatus::DeviceError ? 1 : 0;
+  }
+  CHECK(window_errors > 0);
+  CHECK(ephemeris_errors > 0);
 }

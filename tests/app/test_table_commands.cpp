@@ -1,8 +1,9 @@
 // The calibration table by telecommand (fsw/app/table.cpp; docs/faults.md,
 // "The table telecommands"): TABLE_UPLOAD accepted and put in force, every
 // refusal reason of the image refused with its TableRefused event and
-// nothing changed, a conflicting segment refused, DUMP_TABLE's TM_TABLE
-// segments reassembling on the ground to the flight network. Flight tests.
+// nothing changed, a table refused under the radial-basis model, a
+// conflicting segment refused, DUMP_TABLE's TM_TABLE segments reassembling
+// on the ground to the flight network. Flight tests.
 #include "fsw/app/flight_module.hpp"
 #include "hal/crc32.hpp"
 #include "hal/decoder.hpp"
@@ -174,6 +175,27 @@ TEST(TableCommands, EveryRefusalReasonIsRefusedWithItsEvent) {
   LONGS_EQUAL(refused + 1, test::downlink_events(hal::EventId::TableRefused, &e));
   DOUBLES_EQUAL(static_cast<double>(hal::TableStatus::BadLength), e.args[1], 0.0);
   UNSIGNED_LONGS_EQUAL(refused + 1, test::flight_module().counters().table.uploads_refused);
+  LONGS_EQUAL(0, test::downlink_events(hal::EventId::TableLoaded, nullptr));
+}
+
+// The radial-basis model holds no network: a sound table is refused
+// (reason 23) and the module goes on collecting.
+TEST(TableCommands, ATableIsRefusedWhenTheRadialBasisModelFlies) {
+  test::reset_module();
+  gpsatt::app::Params p;
+  p.calibrator_model = gpsatt::calib::CalibratorKind::Rbf;
+  gpsatt::param::Id bad = gpsatt::param::Id::None;
+  CHECK(test::flight_module().configure(p, &bad) == gpsatt::Status::Ok);
+  CHECK(test::flight_module().init(&test::uplink(), &test::downlink(), nullptr, nullptr) ==
+        gpsatt::Status::Ok);
+  upload(make_image(), 11);
+  hal::TmEvent e;
+  LONGS_EQUAL(1, test::downlink_events(hal::EventId::TableRefused, &e));
+  DOUBLES_EQUAL(11.0, e.args[0], 0.0);
+  DOUBLES_EQUAL(23.0, e.args[1], 0.0);
+  UNSIGNED_LONGS_EQUAL(1, test::flight_module().counters().table.uploads_refused);
+  CHECK(test::flight_module().mode() == Mode::Collect);
+  CHECK_FALSE(test::flight_module().calibration().active());
   LONGS_EQUAL(0, test::downlink_events(hal::EventId::TableLoaded, nullptr));
 }
 
