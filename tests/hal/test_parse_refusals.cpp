@@ -2,7 +2,8 @@
 // structural refusals of TM_ATTITUDE and TM_LOS (hal/tm_checks.cpp): a
 // sound packet of each, one field changed, the CRC sealed again, so only
 // the field check can refuse it. Also the uplink checks called directly:
-// a table segment shorter than its fixed part, a body of a TM APID.
+// a table segment shorter than its fixed part, a body of a TM APID (and
+// the TM checks given an uplink one).
 #include <cstdint>
 #include <cstring>
 
@@ -119,7 +120,7 @@ TEST_GROUP(UplinkChecks){};
 
 // The decoder's length table admits neither (ICD section 2); the checks
 // refuse them on their own too.
-TEST(UplinkChecks, ASegmentShorterThanItsFixedPartAndABodyOfATmApidAreRefused) {
+TEST(UplinkChecks, ASegmentShorterThanItsFixedPartAndABodyOfTheOtherDirectionAreRefused) {
   std::uint8_t user[16] = {0x12, 0x34};
   TableSegment seg;
   seg.transaction = 0xBEEF;
@@ -139,5 +140,12 @@ TEST(UplinkChecks, ASegmentShorterThanItsFixedPartAndABodyOfATmApidAreRefused) {
   for (const Apid a : tm) {
     const BodyInput in{a, GpsTime{}, user, sizeof user};
     CHECK(check_uplink_body(in, &g_out) == DecodeStatus::UnknownApid);
+  }
+  // And the ground's TM checks for the uplink APIDs.
+  const Apid up[] = {Apid::Measurement,       Apid::Navigation,  Apid::Ephemeris,
+                     Apid::AttitudeReference, Apid::Telecommand, Apid::TableUpload};
+  for (const Apid a : up) {
+    const BodyInput in{a, GpsTime{}, user, sizeof user};
+    CHECK(tm::check_tm_body(in, &g_out) == DecodeStatus::UnknownApid);
   }
 }
