@@ -352,19 +352,16 @@ struct State {
 };
 
 void write_state(const State& st) {
-  std::array<std::uint8_t, app::kNvStateBytes> b{};
-  app::nv_bytes::Put p{b.data()};
-  p.u8(st.mode);
-  p.u8(st.cal_mode);
-  p.u8(st.hidden);
-  p.u8(st.flags);
+  // The four bytes, then week, sow, the two losses; the LM and outer
+  // iterations 0; the reserved u16 last.
+  std::array<std::uint8_t, app::kNvStateBytes> b{st.mode, st.cal_mode, st.hidden, st.flags};
+  app::nv_bytes::Put p{b.data(), 4};
   p.u32(st.week);
-  p.f64(st.sow);
-  p.f64(st.loss);
-  p.f64(st.validation_loss);
-  p.u32(0);
-  p.u16(0);
-  p.u16(st.reserved);
+  for (const double v : {st.sow, st.loss, st.validation_loss}) {
+    p.f64(v);
+  }
+  b[38] = static_cast<std::uint8_t>(st.reserved >> 8U);
+  b[39] = static_cast<std::uint8_t>(st.reserved & 0xFFU);
   write_record(app::kNvState, b.data(), b.size());
 }
 
