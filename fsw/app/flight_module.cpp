@@ -43,6 +43,7 @@ Status FlightModule::apply_params(const Params& params, param::Id* bad) {
     return Status::InvalidArgument;
   }
   params_ = params;
+  params_fingerprint_ = params_fingerprint(params);
   geometry_ = geometry;
   fdir_thresholds_ = fdir;
   configured_ = true;

@@ -176,6 +176,7 @@ class FlightModule {
   bool nv_boot_pending_ = false;
   NvBootReport nv_boot_{};
   std::array<std::uint8_t, kNvStateBytes> nv_state_saved_{};
+  std::uint32_t params_fingerprint_ = 0;  // of the table configured (params_fingerprint)
   bool nv_state_saved_valid_ = false;
   WindowMark nv_window_saved_{};
   std::uint32_t nv_table_accepted_ =

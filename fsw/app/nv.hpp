@@ -32,7 +32,7 @@ namespace gpsatt::app {
 enum NvRecord : std::uint8_t { kNvState = 0, kNvTable = 1, kNvWindow = 2, kNvEphemeris = 3 };
 constexpr std::size_t kNvRecords = 4;
 
-constexpr std::size_t kNvStateBytes = 40;
+constexpr std::size_t kNvStateBytes = 44;
 constexpr std::size_t kNvWindowHeaderBytes = 4;
 constexpr std::size_t kNvEpochBytes = 42;
 constexpr std::size_t kNvEntryBytes = 46;
@@ -47,7 +47,7 @@ constexpr std::uint8_t kNvIdentity = 0x02;
 constexpr std::uint8_t kNvNetwork = 0x04;
 
 inline constexpr hal::NvRecordSpec kNvLayout[kNvRecords] = {
-    {1, 1, static_cast<std::uint32_t>(kNvStateBytes)},
+    {1, 2, static_cast<std::uint32_t>(kNvStateBytes)},
     {2, 1, static_cast<std::uint32_t>(hal::kMaxTableImageBytes)},
     {3, 1, static_cast<std::uint32_t>(kNvWindowBytes)},
     {4, 1, static_cast<std::uint32_t>(kNvEphemerisBytes)},

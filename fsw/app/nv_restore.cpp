@@ -74,6 +74,7 @@ void FlightModule::restore_nv() {
   fig.lm_iterations = g.u32();
   fig.outer_iterations = g.u16();
   const std::uint16_t reserved = g.u16();
+  const std::uint32_t fingerprint = g.u32();
   if (s == hal::NvStatus::Ok) {
     // A sound copy whose contents this module would not accept itself.
     const bool good = static_cast<std::uint8_t>(mode) <= static_cast<std::uint8_t>(modes::Mode::Correct) &&
@@ -83,6 +84,9 @@ void FlightModule::restore_nv() {
                       epoch.sow < 604800.0 && epoch.week >= 0 && std::isfinite(fig.loss) &&
                       std::isfinite(fig.validation_loss);
     s = good ? s : hal::NvStatus::Corrupt;
+    // Written under another parameter table: its window, network and
+    // figures belong to other baselines, biases or settings.
+    s = s == hal::NvStatus::Ok && fingerprint != params_fingerprint_ ? hal::NvStatus::Foreign : s;
   }
   nv_boot_.status[kNvState] = s;
   if (s != hal::NvStatus::Ok) {

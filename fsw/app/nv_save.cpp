@@ -107,6 +107,7 @@ void FlightModule::encode_state(std::uint8_t* out) const {
   p.u32(r.lm_iterations);
   p.u16(r.outer_iteration);
   p.u16(0);
+  p.u32(params_fingerprint_);  // the table it was written under
 }
 
 // The active network as a table image into table_bytes_; its length (0: none).

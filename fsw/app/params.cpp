@@ -1,7 +1,10 @@
 #include "fsw/app/params.hpp"
 
+#include "fsw/app/nv_bytes.hpp"
 #include "fsw/core/finite.hpp"
+#include "hal/crc32.hpp"
 
+#include <array>
 #include <cmath>
 
 namespace gpsatt::app {
@@ -91,6 +94,46 @@ param::Id first_bad(const Params& p) {
 }
 
 }  // namespace
+
+std::uint32_t params_fingerprint(const Params& p) {
+  std::array<std::uint8_t, 320> b{};
+  nv_bytes::Put w{b.data()};
+  for (std::size_t i = 0; i < cap::kBaselines; ++i) {
+    for (Eigen::Index j = 0; j < 3; ++j) {
+      w.f64(p.array.baselines_m[i](j));
+    }
+    w.f64(p.array.line_bias_cycles[i]);
+  }
+  w.f64(p.ephemeris_max_age_s);
+  w.f64(p.navigation_max_age_s);
+  w.f64(p.los_sigma_rad);
+  w.u8(p.min_channels);
+  w.u64(p.network_seed);
+  w.u16(p.window_epochs);
+  w.u16(p.validation_stride);
+  w.u8(static_cast<std::uint8_t>(p.lm.rule));
+  w.f64(p.lm.mu_initial);
+  w.f64(p.lm.mu_decrease);
+  w.f64(p.lm.mu_increase);
+  w.f64(p.lm.mu_min);
+  w.f64(p.lm.mu_max);
+  w.f64(p.lm.loss_goal);
+  w.f64(p.lm.gradient_min);
+  w.u64(p.lm.max_iterations);
+  w.u64(p.lm.max_validation_fails);
+  w.u8(p.lm.gram_accumulation ? 1U : 0U);
+  w.u16(p.lm_iterations_per_frame);
+  w.u16(p.max_outer_iterations);
+  w.f64(p.outer_attitude_tolerance_rad);
+  w.f64(p.outer_loss_tolerance);
+  w.u8(static_cast<std::uint8_t>(p.calibrator_model));
+  w.f64(p.rbf_spacing);
+  w.f64(p.rbf_ridge);
+  w.u16(p.rbf_cg_iterations);
+  w.f64(p.fdir_false_alarm);
+  w.f64(p.fdir_sd_sigma_cycles);
+  return hal::crc32(b.data(), w.pos);  // 272 of the 320 bytes
+}
 
 Status validate_params(const Params& p, param::Id* bad) {
   const param::Id f = first_bad(p);

@@ -62,4 +62,11 @@ modes::ControllerParams controller_params(const Params& p);
 // tie rows (the baselines span the antenna plane).
 [[nodiscard]] Status validate_params(const Params& p, param::Id* bad);
 
+// A CRC-32 of every field but the two that the ground's telecommands set
+// and the non-volatile store restores (calibration_mode, hidden_units), in
+// a fixed order and byte form: the store's state record carries it, and a
+// store written under another table is foreign (docs/faults.md "NV in the
+// flight module").
+[[nodiscard]] std::uint32_t params_fingerprint(const Params& p);
+
 }  // namespace gpsatt::app

@@ -249,6 +249,48 @@ TEST(FlightModuleNv, AStateWithOneFlippedBitRestoresNothingButTheEphemerides) {
   LONGS_EQUAL(0, events_of(hal::EventId::NvRestored, nullptr));
 }
 
+// The state record carries a fingerprint of the parameter table it was
+// written under: a store written under another table is foreign and none
+// of it is used but the ephemerides; the ground's telecommanded settings
+// (hidden units, calibration mode) are not part of it.
+TEST(FlightModuleNv, AStoreWrittenUnderAnotherParameterTableIsForeign) {
+  Stream st("unknown");
+  boot(params(8), true);
+  st.epochs(4);
+  run_to_end();
+  UNSIGNED_LONGS_EQUAL(4, g_module.calibration().window().size());
+
+  app::Params other = params(8);
+  other.array.line_bias_cycles[1] = 0.25;  // another array calibration
+  boot(other, true);
+  CHECK(g_module.nv_boot().status[app::kNvState] == hal::NvStatus::Foreign);
+  CHECK_FALSE(g_module.nv_boot().restored);
+  UNSIGNED_LONGS_EQUAL(0, g_module.calibration().window().size());
+  g_down = {};
+  st.epochs(1);
+  run_to_end();
+  hal::TmEvent e;
+  LONGS_EQUAL(1, events_of(hal::EventId::NvRecordRefused, &e));
+  DOUBLES_EQUAL(1.0, e.args[0], 0.0);  // the state record
+  DOUBLES_EQUAL(static_cast<double>(hal::NvStatus::Foreign), e.args[1], 0.0);
+  UNSIGNED_LONGS_EQUAL(1, g_module.counters().no_inertial_epoch);  // not taken from it either
+  UNSIGNED_LONGS_EQUAL(0, g_module.calibration().window().size());
+
+  // That frame wrote the store under `other`: the first table is now the
+  // foreign one. A table differing in the hidden units only (a ground
+  // setting the state restores) is the same table.
+  app::Params hidden = other;
+  hidden.hidden_units = static_cast<std::uint8_t>(other.hidden_units + 5U);
+  boot(hidden, true);
+  CHECK(g_module.nv_boot().status[app::kNvState] == hal::NvStatus::Ok);
+  CHECK_TRUE(g_module.nv_boot().restored);
+  UNSIGNED_LONGS_EQUAL(other.hidden_units, g_module.params().hidden_units);
+  boot(params(8), true);
+  CHECK(g_module.nv_boot().status[app::kNvState] == hal::NvStatus::Foreign);
+  CHECK(app::params_fingerprint(params(8)) != app::params_fingerprint(other));
+  CHECK(app::params_fingerprint(other) == app::params_fingerprint(hidden));
+}
+
 TEST(FlightModuleNv, WithoutAStoreNothingIsSavedAndAResetLosesTheWindow) {
   Stream st("unknown");
   boot(params(8), false);
@@ -306,7 +348,7 @@ TEST(FlightModuleNv, AnUploadIsRefusedWhileTrainingAndKeptOverAResetOtherwise) {
   DOUBLES_EQUAL(22.0, e.args[1], 0.0);  // while training
   CHECK(g_module.mode() == Mode::Train);
 
-  boot(params(8), true);  // COLLECT again after the reset (a window of 8 now)
+  boot(p, true);  // COLLECT after the reset, the full window restored to train again
   CHECK(g_module.mode() == Mode::Collect);
   g_down = {};
   upload_table(6);
@@ -316,7 +358,7 @@ TEST(FlightModuleNv, AnUploadIsRefusedWhileTrainingAndKeptOverAResetOtherwise) {
   run_to_end();
   CHECK_TRUE(g_module.last_frame().cal.valid);
 
-  boot(params(8), true);
+  boot(p, true);
   CHECK(g_module.mode() == Mode::Correct);
   MEMCMP_EQUAL(g_image.params.data(), g_module.calibration().calibrator().active().parameters(),
                g_image.parameter_count() * sizeof(double));
