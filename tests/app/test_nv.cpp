@@ -391,11 +391,12 @@ struct State {
   double loss = 0.0;
   double validation_loss = 0.0;
   std::uint16_t reserved = 0;
+  std::uint32_t fingerprint = app::params_fingerprint(params(8));  // the table the tests boot with
 };
 
 void write_state(const State& st) {
   // The four bytes, then week, sow, the two losses; the LM and outer
-  // iterations 0; the reserved u16 last.
+  // iterations 0; the reserved u16, the table's fingerprint last.
   std::array<std::uint8_t, app::kNvStateBytes> b{st.mode, st.cal_mode, st.hidden, st.flags};
   app::nv_bytes::Put p{b.data(), 4};
   p.u32(st.week);
@@ -404,6 +405,7 @@ void write_state(const State& st) {
   }
   b[38] = static_cast<std::uint8_t>(st.reserved >> 8U);
   b[39] = static_cast<std::uint8_t>(st.reserved & 0xFFU);
+  app::nv_bytes::Put{b.data(), 40}.u32(st.fingerprint);
   write_record(app::kNvState, b.data(), b.size());
 }
 
