@@ -2,7 +2,8 @@
 // thresholds, a consistent epoch passes whole, a wrong integer or a slip is
 // isolated to its channel, a slip (counted or not) holds its baseline out
 // until the channel is consistent again, an exclusion that leaves fewer
-// than three channels makes the epoch suspect, and FDIR off changes
+// than three channels makes the epoch suspect, fewer than two consistent
+// channels write no slip history, and FDIR off changes
 // nothing.
 #include "fsw/app/fdir.hpp"
 #include "fsw/app/stages.hpp"
@@ -279,4 +280,21 @@ TEST(Fdir, OffChangesNothing) {
   const app::FdirOutcome o = r.epoch(kSkyN, off);
   CHECK_FALSE(o.suspect);
   LONGS_EQUAL(kSkyN, r.usable());
+}
+
+// Fewer than two consistent channels give no attitude to test a slip
+// against: no channel's residual history is written (the next epoch does
+// not compare with it).
+TEST(Fdir, WithoutTwoConsistentChannelsNoSlipHistoryIsWritten) {
+  Rig r;
+  double off[kSkyN][3] = {};
+  off[1][0] = 1.0;  // the second of two channels fails the rigid-array test
+  (void)r.epoch(2, off);
+  CHECK(r.set.channel[1].state == app::ChannelState::Excluded);
+  LONGS_EQUAL(1, r.usable());
+  LONGS_EQUAL(0, r.h.seen[1]);
+  LONGS_EQUAL(0, r.h.seen[2]);
+  (void)r.epoch(2, nullptr);  // both consistent: the history starts
+  LONGS_EQUAL(2, r.h.seen[1]);
+  LONGS_EQUAL(2, r.h.seen[2]);
 }
