@@ -67,8 +67,8 @@ void predict(const los::LosGeometry& g, const FdirThresholds& th, const ChannelD
 
 double step_statistic(const los::LosGeometry& g, const FdirThresholds& th, const ChannelSet& set,
                       ChannelMask part, std::size_t k) {
-  if (k >= cap::kBaselines || !g.pair_valid[k]) {
-    return -1.0;
+  if (k >= cap::kBaselines) {
+    return -1.0;  // no baseline k (a pair of parallel ones: estimate_los_from refuses it below)
   }
   const auto keep = static_cast<los::BaselineMask>(los::kAllBaselines & ~(1U << k));
   BodyLos body{};

@@ -3,8 +3,8 @@
 // isolated to its channel, a slip (counted or not) holds its baseline out
 // until the channel is consistent again, an exclusion that leaves fewer
 // than three channels makes the epoch suspect, fewer than two consistent
-// channels write no slip history, and FDIR off changes
-// nothing.
+// channels write no slip history, a common step on one baseline keeps the
+// epoch out of the window, and FDIR off changes nothing.
 #include "fsw/app/fdir.hpp"
 #include "fsw/app/stages.hpp"
 #include "fsw/core/constants.hpp"
@@ -38,6 +38,7 @@ struct Rig {
   app::FdirCounters counters;
   app::ChannelSet set;
   los::BaselineMask slip0 = 0;  // a slip the receiver reports on channel 0 (format 1)
+  const double (*sky)[3] = kSky;  // the channels' directions
   gpsatt::test::BufferLink<1 << 16> link;
   gpsatt::telemetry::Telemetry tm;
 
@@ -57,7 +58,7 @@ struct Rig {
     for (std::size_t c = 0; c < n; ++c) {
       app::ChannelData& ch = set.channel[c];
       ch.prn = static_cast<std::uint8_t>(c + 1);
-      ch.ref = Vec3(kSky[c][0], kSky[c][1], kSky[c][2]).normalized();
+      ch.ref = Vec3(sky[c][0], sky[c][1], sky[c][2]).normalized();
       for (std::size_t k = 0; k < 3; ++k) {
         const auto row = static_cast<Eigen::Index>(k);
         const double path = g.design(row, 0) * ch.ref.x() + g.design(row, 1) * ch.ref.y();
@@ -171,6 +172,84 @@ TEST(Fdir, ACommonStepOfOneSigmaIsNoStep) {
   }
   CHECK_FALSE(r.epoch(kSkyN, off).suspect);
   LONGS_EQUAL(0, r.counters.array_steps);
+}
+
+// A line-bias step while a channel flies on two baselines (a slip the
+// receiver reports on its baseline 3): the three-baseline channels all
+// fail the rigid-array test, the two-baseline one is taken as it is, and
+// the stepped baseline is held out on every channel.
+TEST(Fdir, ACommonFaultWithATwoBaselineChannelHoldsOutTheSteppedBaseline) {
+  Rig r;
+  r.slip0 = 0x04;
+  double off[kSkyN][3] = {};
+  for (std::size_t c = 0; c < kSkyN; ++c) {
+    off[c][0] = 0.5;
+  }
+  (void)r.epoch(kSkyN, off);
+  LONGS_EQUAL(1, r.counters.common_faults);
+  LONGS_EQUAL(0x01, r.h.common);
+  for (std::size_t c = 1; c < kSkyN; ++c) {
+    CHECK(r.set.channel[c].usable());
+    LONGS_EQUAL(0x06, r.set.channel[c].baselines);
+  }
+}
+
+// Two channels failing the rigid-array test on different pairs of
+// baselines: no baseline held out on all leaves more channels consistent,
+// so none is (both stay excluded).
+TEST(Fdir, TwoChannelsBadOnDifferentBaselinesAreNoCommonFault) {
+  Rig r;
+  double off[kSkyN][3] = {};
+  off[1][0] = 0.5;
+  off[1][1] = 0.3;
+  off[2][1] = 0.5;
+  off[2][2] = -0.4;
+  const app::FdirOutcome o = r.epoch(kSkyN, off);
+  CHECK_FALSE(o.suspect);
+  LONGS_EQUAL(2, r.counters.array_failures);
+  LONGS_EQUAL(0, r.counters.common_faults);
+  LONGS_EQUAL(0, r.h.common);
+  LONGS_EQUAL(kSkyN - 2, r.usable());
+}
+
+// Three channels, two of them in one direction: a channel whose others are
+// collinear is not tested (no attitude from them), the rest are, and the
+// epoch passes whole.
+TEST(Fdir, AChannelWhoseOthersAreCollinearIsNotTestedAlone) {
+  const double sky[][3] = {{0.1, 0.2, 0.97}, {0.6, -0.3, 0.74}, {0.6, -0.3, 0.74}};
+  Rig r;
+  r.sky = sky;
+  const app::FdirOutcome o = r.epoch(3, nullptr);
+  CHECK_FALSE(o.suspect);
+  LONGS_EQUAL(3, o.consistent);
+  LONGS_EQUAL(0, r.counters.leave_one_out_failures + r.counters.slips_detected);
+  double off[3][3] = {};
+  off[0][1] = 0.5;  // channel 0 wrong: untestable alone, but the rigid array sees it
+  (void)r.epoch(3, off);
+  CHECK(r.set.channel[0].state == app::ChannelState::Excluded);
+  LONGS_EQUAL(1, r.counters.array_failures);
+}
+
+// Two channels, one on two baselines (its third reported slipped every
+// epoch): a jump on one of its two is a slip by the epoch-to-epoch test
+// (no leave-one-out test with two channels), and a channel left with one
+// baseline has no LOS: excluded, the epoch suspect.
+TEST(Fdir, ATwoBaselineChannelThatSlipsAgainIsExcluded) {
+  Rig r;
+  r.slip0 = 0x04;
+  CHECK_FALSE(r.epoch(2, nullptr).suspect);
+  LONGS_EQUAL(2, r.usable());
+  double off[2][3] = {};
+  off[0][0] = 1.0;
+  const app::FdirOutcome o = r.epoch(2, off);
+  CHECK(r.set.channel[0].state == app::ChannelState::Excluded);
+  // With two LOS the attitude takes the jump of baseline 1 up and it shows
+  // on baseline 2: that one is held out (with the reported 3), which leaves
+  // one baseline. A slip is not always put on its own baseline with two LOS.
+  LONGS_EQUAL(0x06, r.h.suspect[1]);
+  CHECK(r.counters.slips_detected >= 1);
+  CHECK_TRUE(o.suspect);
+  LONGS_EQUAL(1, o.consistent);
 }
 
 TEST(Fdir, AWrongIntegerIsIsolatedToItsChannel) {
