@@ -199,11 +199,7 @@ TEST(Fdir, ACommonFaultWithATwoBaselineChannelHoldsOutTheSteppedBaseline) {
 // so none is (both stay excluded).
 TEST(Fdir, TwoChannelsBadOnDifferentBaselinesAreNoCommonFault) {
   Rig r;
-  double off[kSkyN][3] = {};
-  off[1][0] = 0.5;
-  off[1][1] = 0.3;
-  off[2][1] = 0.5;
-  off[2][2] = -0.4;
+  const double off[kSkyN][3] = {{0.0, 0.0, 0.0}, {0.5, 0.3, 0.0}, {0.0, 0.5, -0.4}};
   const app::FdirOutcome o = r.epoch(kSkyN, off);
   CHECK_FALSE(o.suspect);
   LONGS_EQUAL(2, r.counters.array_failures);
