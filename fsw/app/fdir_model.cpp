@@ -28,6 +28,30 @@ bool solve_from(const ChannelSet& channels, ChannelMask in, std::size_t skip, Fi
   return true;
 }
 
+namespace {
+
+// Channel ch's residual on baseline k against the LOS u (cycles), and in
+// *row that residual's sensitivity to a rotation of u, (u x b_k) / lambda.
+double residual_on(const los::LosGeometry& g, const ChannelData& ch, const Vec3& u, std::size_t k,
+                   Vec3* row) {
+  const auto kk = static_cast<Eigen::Index>(k);
+  const Vec3 b(g.design(kk, 0), g.design(kk, 1), 0.0);
+  const double lambda = constants::kL1Wavelength;
+  *row = u.cross(b) / lambda;
+  return ch.sd_cycles[k] - g.line_bias_cycles[k] - b.dot(u) / lambda;
+}
+
+// The angular variance per axis of a LOS solved through `inverse` (the
+// (x, y) solution's matrix from metres) from single differences of noise
+// sigma: its (x, y) covariance is lambda^2 sigma^2 inverse inverse^T.
+template <class M>
+double los_angular_variance(const M& inverse, double sigma_cycles) {
+  const double ls = constants::kL1Wavelength * sigma_cycles;
+  return ls * ls * 0.5 * (inverse * inverse.transpose()).trace();
+}
+
+}  // namespace
+
 double Prediction::statistic(los::BaselineMask mask) const {
   Mat3 cm = Mat3::Identity();
   Vec3 rm = Vec3::Zero();
@@ -49,19 +73,14 @@ double Prediction::statistic(los::BaselineMask mask) const {
 void predict(const los::LosGeometry& g, const FdirThresholds& th, const ChannelData& ch,
              const Fit& fit, Prediction* out) {
   const Vec3 u = fit.a * ch.ref;
-  const double lambda = constants::kL1Wavelength;
   Mat3 gm = Mat3::Zero();
   for (std::size_t k = 0; k < cap::kBaselines; ++k) {
-    const auto row = static_cast<Eigen::Index>(k);
-    const Vec3 b(g.design(row, 0), g.design(row, 1), 0.0);
-    out->r[k] = ch.sd_cycles[k] - g.line_bias_cycles[k] - b.dot(u) / lambda;
-    gm.row(row) = u.cross(b).transpose() / lambda;
+    Vec3 row;
+    out->r[k] = residual_on(g, ch, u, k, &row);
+    gm.row(static_cast<Eigen::Index>(k)) = row.transpose();
   }
   const double s2 = th.sigma_cycles * th.sigma_cycles;
-  // The LOS's (x, y) covariance is lambda^2 sigma^2 (H^T H)^-1 = lambda^2
-  // sigma^2 pinv pinv^T; its mean per axis is the angular variance.
-  const double su2 =
-      lambda * lambda * s2 * 0.5 * (g.pseudo_inverse * g.pseudo_inverse.transpose()).trace();
+  const double su2 = los_angular_variance(g.pseudo_inverse, th.sigma_cycles);  // three baselines
   out->c = s2 * Mat3::Identity() + su2 * gm * fit.f_inv * gm.transpose();
 }
 
@@ -85,22 +104,17 @@ double step_statistic(const los::LosGeometry& g, const FdirThresholds& th, const
   if (bits(in) < kMinCrossCheck || !solve_from(set, in, cap::kMaxChannels, &fit, &body)) {
     return -1.0;
   }
-  const double lambda = constants::kL1Wavelength;
-  const auto kk = static_cast<Eigen::Index>(k);
-  const Vec3 b(g.design(kk, 0), g.design(kk, 1), 0.0);
   double sum = 0.0;
   Vec3 gsum = Vec3::Zero();
   for (std::size_t c = 0; c < set.n; ++c) {
     if ((in & bit(c)) != 0U) {
-      const ChannelData& ch = set.channel[c];
-      const Vec3 u = fit.a * ch.ref;
-      sum += ch.sd_cycles[k] - g.line_bias_cycles[k] - b.dot(u) / lambda;
-      gsum += u.cross(b) / lambda;
+      Vec3 row;
+      sum += residual_on(g, set.channel[c], fit.a * set.channel[c].ref, k, &row);
+      gsum += row;
     }
   }
-  const Mat2& pair = g.pair_inverse[k];
   const double s2 = th.sigma_cycles * th.sigma_cycles;
-  const double su2 = lambda * lambda * s2 * 0.5 * (pair * pair.transpose()).trace();
+  const double su2 = los_angular_variance(g.pair_inverse[k], th.sigma_cycles);  // the other two
   const double var = static_cast<double>(bits(in)) * s2 + su2 * gsum.dot(fit.f_inv * gsum);
   return sum * sum / var / th.chi2[1];
 }
